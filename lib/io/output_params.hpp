@@ -1,0 +1,21 @@
+#pragma once
+/// \file Where and what a run writes (YAML section `output`).
+
+#include <string>
+
+namespace p2f::io {
+
+/// Output options.
+struct OutputParams {
+  /// Folder for every output file; created when missing.
+  std::string directory = "p2f_out";
+  /// Stem of the output files: `<name>.h5`, `<name>.xdmf`, `<name>_packing.h5`, `<name>.log`.
+  std::string name = "result";
+  /// Also write the packing as `x y z r` text (`<name>_packing.txt`).
+  bool write_text = true;
+
+  /// Throws InputError (without location) naming the first rule broken.
+  void validate() const;
+};
+
+}  // namespace p2f::io

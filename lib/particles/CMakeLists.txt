@@ -1,0 +1,3 @@
+p2f_add_module(particles
+  SOURCES particle_set.cpp packing.cpp psd.cpp loose_cloud.cpp
+  DEPS p2f::core)

@@ -1,0 +1,45 @@
+#pragma once
+/// \file A packing: spheres in an axis-aligned box, with the metadata a packing file carries.
+
+#include "core/types.hpp"
+#include "particles/particle_set.hpp"
+
+#include <string>
+#include <vector>
+
+namespace p2f::particles {
+
+/// Particle size distribution summary stored with a packing.
+struct PsdSummary {
+  std::string kind;              ///< "monodisperse", "bidisperse", "sieve", "imported".
+  std::vector<Real> diameters;   ///< Sieve diameters [m] (ascending), may be empty.
+  std::vector<Real> passing;     ///< Cumulative mass fraction passing each diameter [-].
+  Real fine_mass_ratio = -1.0;   ///< M = m_fine / (m_fine + m_coarse) [-], -1 when not bidisperse.
+  Real homothety = 1.0;          ///< Scale factor from the experimental PSD to the packing [-].
+};
+
+/// Spheres in a box.
+struct Packing {
+  Box box;                  ///< Domain [m].
+  ParticleSet spheres;      ///< Centres and radii (other fields unused in a packing file).
+  PsdSummary psd;           ///< Size distribution metadata.
+  Real target_porosity = -1.0;  ///< Porosity the generator aimed at [-], -1 when none.
+};
+
+/// Volume of the part of a sphere (centre c, radius r) that lies inside the box [m^3].
+/// Exact when the sphere crosses the walls of at most one axis; where it crosses an edge or a
+/// corner of the box the overlapping parts are integrated numerically (relative error < 1e-10).
+Real sphere_volume_in_box(const Vec3& c, Real r, const Box& box);
+
+/// Porosity of the packing: 1 - (solid volume inside the box) / (box volume). Overlaps between
+/// spheres are counted twice (they are small in a DEM packing); spheres crossing the walls count
+/// only their part inside the box.
+Real porosity(const Packing& packing);
+
+/// Diameter d_p such that a mass fraction p (0..1) of the solid is finer [m].
+Real mass_quantile_diameter(const ParticleSet& spheres, Real p);
+
+/// Grains' specific surface per unit solid volume S_v = sum 4 pi r^2 / sum 4/3 pi r^3 [1/m].
+Real specific_surface(const ParticleSet& spheres);
+
+}  // namespace p2f::particles

@@ -1,0 +1,57 @@
+#pragma once
+/// \file Spheres as a structure of arrays with stable ids (docs/ARCHITECTURE.md "Data layout").
+
+#include "core/types.hpp"
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace p2f::particles {
+
+/// The spheres of a simulation. Every per-particle array has size n(); they grow, shrink and
+/// reorder together only through add(), resize(), permute() and erase_if(), so they can never
+/// fall out of step.
+class ParticleSet {
+ public:
+  /// Number of spheres.
+  std::size_t n() const { return id.size(); }
+  bool empty() const { return id.empty(); }
+
+  /// Appends a sphere at rest with the given centre [m], radius [m] and density [kg/m^3];
+  /// mass and inertia follow from them. Returns its index. The id is `next_id()` unless given.
+  std::size_t add(const Vec3& position, Real radius, Real density = 0.0, ParticleId new_id = -1);
+  /// Resizes every array (new entries zeroed, ids assigned fresh).
+  void resize(std::size_t count);
+  /// Reorders every array: new index k holds old index order[k]. `order` must be a permutation.
+  void permute(std::span<const std::size_t> order);
+  /// Recomputes mass [kg] and moment of inertia [kg m^2] of every sphere from its radius and
+  /// `density` [kg/m^3]: m = rho 4/3 pi R^3, I = 2/5 m R^2.
+  void set_density(Real density);
+  /// Index of the sphere with stable id `pid`, or -1 (linear search; for tools and tests).
+  std::ptrdiff_t find(ParticleId pid) const;
+  /// The id that add() gives the next sphere.
+  ParticleId next_id() const { return next_id_; }
+  /// Checks that all arrays have the same size and ids are unique; returns false otherwise.
+  bool check_invariants() const;
+
+  // Per-particle fields (public data: this is the layout, see class comment).
+  std::vector<ParticleId> id;          ///< Stable identifiers.
+  std::vector<Vec3> position;          ///< Centre [m].
+  std::vector<Vec3> velocity;          ///< Translational velocity [m/s].
+  std::vector<Vec3> angular_velocity;  ///< [rad/s].
+  std::vector<Vec3> force;             ///< Resultant force of the current step [N].
+  std::vector<Vec3> torque;            ///< Resultant torque of the current step [N m].
+  std::vector<Vec3> external_force;    ///< Imposed force, e.g. from the fluid [N].
+  std::vector<Real> radius;            ///< [m].
+  std::vector<Real> mass;              ///< [kg].
+  std::vector<Real> inertia;           ///< Moment of inertia about the centre [kg m^2].
+
+ private:
+  ParticleId next_id_ = 0;
+};
+
+/// Volume of a sphere of radius r [m^3].
+inline Real sphere_volume(Real r) { return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
+
+}  // namespace p2f::particles
