@@ -1,3 +1,7 @@
-add_executable(pore2field main.cpp)
-target_link_libraries(pore2field PRIVATE p2f::core p2f::particles p2f::config p2f::io CLI11::CLI11)
+add_executable(pore2field main.cpp logging.cpp version.cpp cmd_run.cpp cmd_pack.cpp cmd_perm.cpp
+               cmd_validate_info.cpp
+               report.cpp)
+target_link_libraries(pore2field PRIVATE p2f::core p2f::particles p2f::config p2f::io CLI11::CLI11
+                      spdlog::spdlog)
+target_compile_definitions(pore2field PRIVATE P2F_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
 p2f_apply_common(pore2field)

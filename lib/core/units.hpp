@@ -65,7 +65,17 @@ ParseResult parse_quantity(std::string_view text);
 std::optional<double> parse_as(std::string_view text, const Dimension& expected, std::string& error);
 
 /// The preferred unit symbol for a dimension when writing values ("m", "Pa", "Pa*s", ...), or
-/// the SI exponent form.
+/// the SI exponent form written so that it parses back ("kg*m^-2"); "" when dimensionless.
+/// For every dimension, `parse_quantity("1 " + si_unit(d))` has dimension `d` and value 1.
 std::string si_unit(const Dimension& d);
+
+/// Parses a plain number (no unit) with the same strict rules as `parse_quantity`: the whole
+/// text must be one decimal number, finite and representable as a normal double (or zero).
+/// Returns nullopt and fills `error` otherwise.
+std::optional<double> parse_number(std::string_view text, std::string& error);
+
+/// The dimension in words for messages: "a length [m]", "an acceleration [m s^-2]",
+/// "a dimensionless number", or "a quantity [kg m^-2]" when it has no usual name.
+std::string describe(const Dimension& d);
 
 }  // namespace p2f::units

@@ -25,18 +25,23 @@ Real half_chord_primitive(Real x, Real r) {
 Real disc_rectangle_area(Real r, Real x0, Real x1, Real y0, Real y1) {
   const Real a = std::max(x0, -r), b = std::min(x1, r);
   if (a >= b || y0 >= r || y1 <= -r) return 0.0;
+  // Breakpoints: the ends and where the circle crosses y = y0 or y = y1 (at most 6, sorted by
+  // insertion to keep this allocation-free).
   std::array<Real, 6> cuts{a, b, 0, 0, 0, 0};
-  int n = 2;
+  std::size_t n = 2;
   for (Real y : {y0, y1}) {
-    if (std::abs(y) < r) {
-      const Real x = std::sqrt(r * r - y * y);
-      for (Real c : {-x, x})
-        if (c > a && c < b) cuts[n++] = c;
+    if (std::abs(y) >= r) continue;
+    const Real x = std::sqrt(r * r - y * y);
+    for (Real c : {-x, x}) {
+      if (!(c > a && c < b)) continue;
+      std::size_t k = n++;
+      for (; k > 0 && cuts[k - 1] > c; --k) cuts[k] = cuts[k - 1];
+      cuts[k] = c;
     }
   }
-  std::sort(cuts.begin(), cuts.begin() + n);
+  // cuts[0..n) is sorted: a is smallest; b was placed at index 1 and shifted right as needed.
   Real area = 0.0;
-  for (int k = 0; k + 1 < n; ++k) {
+  for (std::size_t k = 0; k + 1 < n; ++k) {
     const Real u = cuts[k], v = cuts[k + 1];
     if (v <= u) continue;
     const Real m = 0.5 * (u + v);

@@ -1,1 +1,14 @@
-# filled by the CLI tests
+# End-to-end checks of the pore2field program: exit codes, messages, files written.
+# Each case is one function of cli_cases.sh, run in a fresh temporary folder.
+set(_cases
+  version help no_subcommand bad_option missing_file
+  validate_example validate_unknown_key validate_bad_unit validate_negative validate_malformed
+  run_writes_outputs run_keeps_existing_result_on_failure
+  pack_writes_packing info_describes_packing info_rejects_text_file
+  perm_reads_text_packing perm_rejects_malformed_text quiet_hides_progress)
+foreach(_c IN LISTS _cases)
+  add_test(NAME "cli: ${_c}"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_cases.sh ${_c} $<TARGET_FILE:pore2field>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties("cli: ${_c}" PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,0 +1,50 @@
+#pragma once
+/// \file The subcommands of `pore2field`. Each returns the process exit code (0 success, 1 run
+/// failure); bad input is thrown as p2f::InputError, which main() turns into exit code 2.
+
+#include "logging.hpp"
+
+#include <string>
+#include <vector>
+
+namespace p2f::app {
+
+/// What every subcommand receives besides its own options.
+struct Context {
+  Verbosity verbosity;
+  int argc = 0;
+  const char* const* argv = nullptr;
+};
+
+struct RunOptions {
+  std::string scenario;  ///< YAML file.
+};
+int run_scenario(const RunOptions& o, const Context& ctx);
+
+struct PackOptions {
+  std::string config;  ///< YAML file.
+  std::string output;  ///< Packing file path; default from the config's output section.
+};
+int pack(const PackOptions& o, const Context& ctx);
+
+struct PermOptions {
+  std::string packing;  ///< HDF5 or `x y z r` text.
+  bool json = false;
+};
+int perm(const PermOptions& o, const Context& ctx);
+
+struct ValidateOptions {
+  std::string config;
+  bool print_resolved = false;
+};
+int validate(const ValidateOptions& o, const Context& ctx);
+
+struct InfoOptions {
+  std::string file;
+};
+int info(const InfoOptions& o, const Context& ctx);
+
+/// Multi-line text for --version.
+std::string version_text();
+
+}  // namespace p2f::app

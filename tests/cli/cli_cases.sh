@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# cli_cases.sh <case> <pore2field binary> <source dir>
+# Each case exits 0 on success; `expect` prints what differed.
+set -uo pipefail
+case_name=$1
+bin=$2
+src=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+
+fail() { echo "FAIL [$case_name]: $*"; exit 1; }
+
+# run_p2f <expected exit code> <args...>: runs the binary, keeps stdout+stderr in $out.
+run_p2f() {
+  local want=$1; shift
+  out=$("$bin" "$@" 2>&1); local rc=$?
+  [ "$rc" -eq "$want" ] || fail "pore2field $* exited $rc, expected $want; output:
+$out"
+}
+# contains <text>: $out must contain text (fixed string).
+contains() { grep -qF -- "$1" <<<"$out" || fail "output lacks '$1'; output:
+$out"; }
+
+# A small scenario so the end-to-end cases take a fraction of a second.
+small_case() {
+  cat > small.yaml <<YAML
+psd:
+  kind: bidisperse
+  fine_mass_ratio: 0.3
+cloud:
+  n: 300
+  seed: 4
+output:
+  directory: out
+  name: small
+YAML
+}
+
+case "$case_name" in
+  version)
+    run_p2f 0 --version
+    contains "pore2field"; contains "commit"; contains "compiler"; contains "HDF5"; contains "yaml-cpp" ;;
+  help)
+    run_p2f 0 --help
+    for c in run pack perm validate info; do contains "$c"; done ;;
+  no_subcommand)
+    run_p2f 2 ;;
+  bad_option)
+    run_p2f 2 perm --no-such-option x ;;
+  missing_file)
+    run_p2f 2 run does_not_exist.yaml
+    contains "does_not_exist.yaml" ;;
+  validate_example)
+    run_p2f 0 validate "$src/config/default.yaml"
+    run_p2f 0 validate --resolved "$src/config/default.yaml"
+    contains "fine_mass_ratio"; contains "porosity" ;;
+  validate_unknown_key)
+    printf 'psd:\n  kind: monodisperse\n  diamter: 1 mm\n' > bad.yaml
+    run_p2f 2 validate bad.yaml
+    contains "bad.yaml:3:3"; contains "diamter"; contains "diameter" ;;
+  validate_bad_unit)
+    printf 'psd:\n  kind: monodisperse\n  diameter: 3 kg\n' > bad.yaml
+    run_p2f 2 validate bad.yaml
+    contains "bad.yaml:3:"; contains "psd.diameter"; contains "3 kg"; contains "length" ;;
+  validate_negative)
+    printf 'cloud:\n  n: 0\n' > bad.yaml
+    run_p2f 2 validate bad.yaml
+    contains "bad.yaml:2:"; contains "cloud.n"; contains "0" ;;
+  validate_malformed)
+    printf 'psd:\n  kind: [monodisperse\n' > bad.yaml
+    run_p2f 2 validate bad.yaml
+    contains "bad.yaml:" ;;
+  run_writes_outputs)
+    small_case
+    run_p2f 0 run small.yaml
+    for f in out/small.h5 out/small.xdmf out/small_packing.h5 out/small_packing.xdmf \
+             out/small_packing.txt out/small.log; do
+      [ -s "$f" ] || fail "missing output $f"
+    done
+    grep -q "pore2field run" out/small.log || fail "log file lacks the run line"
+    ls -a out | grep -q 'tmp' && fail "temporary file left behind: $(ls -a out)"
+    contains "porosity" ;;
+  run_keeps_existing_result_on_failure)
+    small_case
+    run_p2f 0 run small.yaml
+    cp out/small.h5 before.h5
+    # Same output names, but a cloud too dense to place: the run fails, the result survives.
+    sed -i 's/kind: bidisperse/kind: monodisperse/; s/  seed: 4/  seed: 4\n  porosity: 0.52/' small.yaml
+    run_p2f 1 run small.yaml
+    contains "too low for random placement"
+    cmp -s before.h5 out/small.h5 || fail "the existing result was modified by a failed run" ;;
+  pack_writes_packing)
+    small_case
+    run_p2f 0 pack small.yaml -o p.h5
+    [ -s p.h5 ] && [ -s p.xdmf ] || fail "pack did not write p.h5 and p.xdmf" ;;
+  info_describes_packing)
+    small_case
+    run_p2f 0 pack small.yaml -o p.h5
+    run_p2f 0 info p.h5
+    contains "packing"; contains "300"; contains "command_line" ;;
+  info_rejects_text_file)
+    printf '0 0 0 1\n' > s.txt
+    run_p2f 2 info s.txt
+    contains "s.txt" ;;
+  perm_reads_text_packing)
+    printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n3 3 3 0.5 extra columns\n' > s.txt
+    run_p2f 1 perm s.txt
+    contains "spheres"; contains "2" ;;
+  perm_rejects_malformed_text)
+    printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n3 3 x 0.5\n' > s.txt
+    run_p2f 2 perm s.txt
+    contains "s.txt:3:5" ;;
+  quiet_hides_progress)
+    small_case
+    run_p2f 0 -q run small.yaml
+    grep -q "\[info\]" <<<"$out" && fail "-q still prints info lines: $out"
+    true ;;
+  *) fail "unknown case" ;;
+esac
+echo "ok [$case_name]"
