@@ -25,6 +25,11 @@ if(_core_tests)
   p2f_add_test_suite(core SOURCES ${_core_tests} DEPS p2f::core)
 endif()
 
+file(GLOB _geometry_tests CONFIGURE_DEPENDS unit/geometry/*.cpp)
+if(_geometry_tests)
+  p2f_add_test_suite(geometry SOURCES ${_geometry_tests} DEPS p2f::geometry)
+endif()
+
 file(GLOB _particles_tests CONFIGURE_DEPENDS unit/particles/*.cpp)
 if(_particles_tests)
   p2f_add_test_suite(particles SOURCES ${_particles_tests} DEPS p2f::particles)

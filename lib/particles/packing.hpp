@@ -26,11 +26,6 @@ struct Packing {
   Real target_porosity = -1.0;  ///< Porosity the generator aimed at [-], -1 when none.
 };
 
-/// Volume of the part of a sphere (centre c, radius r) that lies inside the box [m^3].
-/// Exact when the sphere crosses the walls of at most one axis; where it crosses an edge or a
-/// corner of the box the overlapping parts are integrated numerically (relative error < 1e-10).
-Real sphere_volume_in_box(const Vec3& c, Real r, const Box& box);
-
 /// Porosity of the packing: 1 - (solid volume inside the box) / (box volume). Overlaps between
 /// spheres are counted twice (they are small in a DEM packing); spheres crossing the walls count
 /// only their part inside the box.

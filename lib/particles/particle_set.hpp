@@ -2,6 +2,7 @@
 /// \file Spheres as a structure of arrays with stable ids (docs/ARCHITECTURE.md "Data layout").
 
 #include "core/types.hpp"
+#include "geometry/measures.hpp"
 
 #include <cstddef>
 #include <span>
@@ -52,6 +53,6 @@ class ParticleSet {
 };
 
 /// Volume of a sphere of radius r [m^3].
-inline Real sphere_volume(Real r) { return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
+inline Real sphere_volume(Real r) { return geometry::ball_volume(r); }
 
 }  // namespace p2f::particles
