@@ -35,6 +35,11 @@ if(_particles_tests)
   p2f_add_test_suite(particles SOURCES ${_particles_tests} DEPS p2f::particles)
 endif()
 
+file(GLOB _triangulation_tests CONFIGURE_DEPENDS unit/triangulation/*.cpp)
+if(_triangulation_tests)
+  p2f_add_test_suite(triangulation SOURCES ${_triangulation_tests} DEPS p2f::triangulation)
+endif()
+
 file(GLOB _config_tests CONFIGURE_DEPENDS unit/config/*.cpp)
 if(_config_tests)
   p2f_add_test_suite(config SOURCES ${_config_tests} DEPS p2f::config)

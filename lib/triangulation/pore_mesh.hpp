@@ -1,0 +1,75 @@
+#pragma once
+/// \file The pore mesh: a CGAL-free view of the regular triangulation of the spheres and the
+/// six box walls (docs/MODEL.md section 3).
+///
+/// Each finite tetrahedron is a pore ("cell"). Its four vertices are spheres or walls; a wall is
+/// represented in the triangulation by a huge sphere tangent to the wall plane from outside, so
+/// cells with 1 to 3 wall vertices are the boundary ("fictitious") cells between the spheres and
+/// the walls. Cells whose four vertices are walls carry no pore and are left out.
+
+#include "core/types.hpp"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace p2f::triangulation {
+
+/// A vertex of a cell: a sphere index (>= 0) or a wall (wall_vertex(w) < 0).
+using VertexRef = std::int32_t;
+/// Index of a cell, or no_cell.
+using CellIndex = std::int32_t;
+inline constexpr CellIndex no_cell = -1;
+
+/// The six walls of the box, in this order: x_min, x_max, y_min, y_max, z_min, z_max.
+enum Wall : int { x_min = 0, x_max = 1, y_min = 2, y_max = 3, z_min = 4, z_max = 5 };
+inline constexpr int n_walls = 6;
+
+/// Vertex code of wall w.
+constexpr VertexRef wall_vertex(int w) { return -(w + 1); }
+constexpr bool is_wall(VertexRef v) { return v < 0; }
+/// Wall index of a wall vertex.
+constexpr int wall_of(VertexRef v) { return -v - 1; }
+/// Axis (0, 1, 2) normal to wall w.
+constexpr int wall_axis(int w) { return w / 2; }
+/// True for the walls at the box's maximum coordinate.
+constexpr bool wall_is_max(int w) { return w % 2 == 1; }
+/// Name: "x_min", ..., "z_max".
+std::string wall_name(int w);
+
+/// Options of the triangulation.
+struct TriangulationParams {
+  /// Radius of a wall's sphere as a multiple of the largest box edge [-] (the reference
+  /// implementation uses ~5e4: large enough that the sphere is flat across the box).
+  Real wall_sphere_factor = 5e4;
+
+  void validate() const;
+};
+
+/// The pore mesh. Cell k has vertices cell_vertices[k][0..3]; the neighbour opposite vertex i
+/// is cell_neighbours[k][i] (no_cell when it is outside the mesh); facet (k, i) is the
+/// triangle of the three other vertices.
+struct PoreMesh {
+  Box box;                                           ///< Domain [m].
+  std::vector<std::array<VertexRef, 4>> cell_vertices;
+  std::vector<std::array<CellIndex, 4>> cell_neighbours;
+  std::vector<std::uint8_t> cell_walls;              ///< Bit w set when wall w is a vertex.
+  std::vector<std::int32_t> hidden_spheres;          ///< Spheres with an empty power cell.
+  std::int64_t n_sphere_vertices = 0;                ///< Spheres that are vertices.
+
+  std::size_t n_cells() const { return cell_vertices.size(); }
+  /// Number of wall vertices of cell k (0..3).
+  int n_wall_vertices(CellIndex k) const;
+  /// Index i such that cell_neighbours[k][i] == j; -1 when j is not a neighbour of k.
+  int neighbour_slot(CellIndex k, CellIndex j) const;
+  /// Number of facets shared by two cells of the mesh.
+  std::int64_t n_inner_facets() const;
+
+  /// Checks the structure: neighbour relations symmetric, shared facets with the same three
+  /// vertices, sphere indices in range, no duplicated vertex in a cell. Returns an empty string
+  /// when valid, else the first problem found.
+  std::string check_invariants(std::size_t n_spheres) const;
+};
+
+}  // namespace p2f::triangulation
