@@ -40,6 +40,11 @@ if(_triangulation_tests)
   p2f_add_test_suite(triangulation SOURCES ${_triangulation_tests} DEPS p2f::triangulation)
 endif()
 
+file(GLOB _pfv_tests CONFIGURE_DEPENDS unit/pfv/*.cpp)
+if(_pfv_tests)
+  p2f_add_test_suite(pfv SOURCES ${_pfv_tests} DEPS p2f::pfv)
+endif()
+
 file(GLOB _config_tests CONFIGURE_DEPENDS unit/config/*.cpp)
 if(_config_tests)
   p2f_add_test_suite(config SOURCES ${_config_tests} DEPS p2f::config)

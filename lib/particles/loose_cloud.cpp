@@ -121,7 +121,8 @@ Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params) {
     if (!placed)
       throw RunError(fmt::format(
           "cloud: could not place sphere {} of {} (d = {:.4g} m) without overlap after {} random "
-          "attempts; the porosity {} is too low for random placement (use >= 0.6)",
+          "attempts; the porosity {} is too low for random placement (equal spheres jam near a "
+          "solid fraction of 0.38: use a porosity of 0.7 or more)",
           s.n() + 1, diameters.size(), d, max_attempts, params.porosity));
   }
   // Shuffle the order so that ids do not encode size.

@@ -1,0 +1,3 @@
+p2f_add_module(pfv
+  SOURCES pore_geometry.cpp detail/throat.cpp
+  DEPS p2f::triangulation p2f::geometry)

@@ -1,0 +1,104 @@
+#include "pfv/detail/throat.hpp"
+
+#include "geometry/measures.hpp"
+
+#include <cmath>
+#include <span>
+
+namespace p2f::pfv::detail {
+
+using triangulation::is_wall;
+using triangulation::VertexRef;
+using triangulation::wall_axis;
+using triangulation::wall_is_max;
+using triangulation::wall_of;
+
+namespace {
+
+Vec3 project(Vec3 p, int w, const Box& box) {
+  p[wall_axis(w)] = wall_is_max(w) ? box.hi[wall_axis(w)] : box.lo[wall_axis(w)];
+  return p;
+}
+
+}  // namespace
+
+FacetPolygon facet_polygon(const std::array<VertexRef, 3>& facet, const particles::ParticleSet& sp,
+                           const Box& box) {
+  FacetPolygon f;
+  std::array<int, 3> walls{};
+  for (VertexRef v : facet) {
+    if (is_wall(v)) walls[static_cast<std::size_t>(f.n_walls++)] = wall_of(v);
+    else f.spheres[static_cast<std::size_t>(f.n_spheres++)] = v;
+  }
+  auto P = [&](int m) { return sp.position[static_cast<std::size_t>(f.spheres[static_cast<std::size_t>(m)])]; };
+  auto put = [&](const Vec3& p) { f.points[static_cast<std::size_t>(f.n_points++)] = p; };
+  switch (f.n_spheres) {
+    case 3:
+      for (int m = 0; m < 3; ++m) {
+        f.sphere_slot[static_cast<std::size_t>(m)] = m;
+        put(P(m));
+      }
+      break;
+    case 2:  // A, B, B', A'
+      f.sphere_slot = {0, 1, 0};
+      put(P(0));
+      put(P(1));
+      put(project(P(1), walls[0], box));
+      put(project(P(0), walls[0], box));
+      break;
+    case 1:  // A, A1, A12, A2
+      f.sphere_slot = {0, 0, 0};
+      put(P(0));
+      put(project(P(0), walls[0], box));
+      put(project(project(P(0), walls[0], box), walls[1], box));
+      put(project(P(0), walls[1], box));
+      break;
+    default: break;  // three walls: no polygon
+  }
+  return f;
+}
+
+Throat compute_throat(const std::array<VertexRef, 3>& facet, const Vec3& pa, const Vec3& pb,
+                      const particles::ParticleSet& sp, const Box& box, const FlowParams& params) {
+  Throat t;
+  const FacetPolygon f = facet_polygon(facet, sp, box);
+  t.n_wall_vertices = static_cast<std::int8_t>(f.n_walls);
+  if (f.n_spheres == 0) return t;
+  const std::span<const Vec3> poly(f.points.data(), static_cast<std::size_t>(f.n_points));
+  Vec3 S = Vec3::Zero();
+  for (int m = 1; m + 1 < f.n_points; ++m)
+    S += geometry::triangle_area_vector(poly[0], poly[static_cast<std::size_t>(m)], poly[static_cast<std::size_t>(m) + 1]);
+  const Real area = S.norm();
+  if (area == 0) return t;
+  const Vec3 n = S / area;
+  // Signed heights of the power centres over the facet plane: opposite signs for the usual
+  // bipyramid; equal signs when one centre lies beyond the facet, in which case the throat is
+  // the region between the two pyramids and their sectors subtract.
+  const Real ha = n.dot(pa - poly[0]), hb = n.dot(pb - poly[0]);
+  const Real sa = ha > 0 ? 1.0 : (ha < 0 ? -1.0 : 0.0), sb = hb > 0 ? 1.0 : (hb < 0 ? -1.0 : 0.0);
+  Real discs = 0, solid = 0, wetted = 0;
+  for (int m = 0; m < f.n_spheres; ++m) {
+    const Vec3& c = sp.position[static_cast<std::size_t>(f.spheres[static_cast<std::size_t>(m)])];
+    const Real r = sp.radius[static_cast<std::size_t>(f.spheres[static_cast<std::size_t>(m)])];
+    discs += geometry::disc_polygon_area(c, r, poly);
+    // The polygon corner of sphere m and its two neighbours along the polygon.
+    const int slot = f.sphere_slot[static_cast<std::size_t>(m)];
+    const Vec3& prev = poly[static_cast<std::size_t>((slot + f.n_points - 1) % f.n_points)];
+    const Vec3& next = poly[static_cast<std::size_t>((slot + 1) % f.n_points)];
+    const Real omega = std::abs(sa * geometry::solid_angle(c, prev, next, pa) -
+                                sb * geometry::solid_angle(c, prev, next, pb));
+    solid += omega * r * r * r / 3.0;
+    wetted += omega * r * r;
+  }
+  t.fluid_area = area - discs;
+  t.length = (pa - pb).norm();
+  const Real pore_volume = area * std::abs(ha - hb) / 3.0 - solid;
+  if (!(t.fluid_area > 0) || !(pore_volume > 0) || !(wetted > 0) || !(t.length > 0)) return t;
+  t.hydraulic_radius = pore_volume / wetted;
+  if (params.wall_radius_correction && f.n_walls > 0) t.hydraulic_radius *= std::pow(2.0, -0.25 * f.n_walls);
+  t.conductance = params.conductance_factor * t.fluid_area * t.hydraulic_radius * t.hydraulic_radius /
+                  (2.0 * params.viscosity * t.length);
+  return t;
+}
+
+}  // namespace p2f::pfv::detail

@@ -1,0 +1,22 @@
+#pragma once
+/// \file Parameters of the pore-scale flow model (YAML section `flow`).
+
+#include "core/types.hpp"
+
+namespace p2f::pfv {
+
+/// Fluid and conductance-model parameters.
+struct FlowParams {
+  /// Dynamic viscosity of the fluid [Pa s], > 0.
+  Real viscosity = 1e-3;
+  /// Multiplier of every throat conductance [-], > 0 (the reference implementation's
+  /// "permeability factor"; 1 is the model of docs/MODEL.md section 3).
+  Real conductance_factor = 1.0;
+  /// Multiply the hydraulic radius of throats with one or two wall vertices by 2^-1/4 or
+  /// 4^-1/4, as the reference implementation does for its slip walls.
+  bool wall_radius_correction = true;
+
+  void validate() const;
+};
+
+}  // namespace p2f::pfv
