@@ -1,3 +1,3 @@
 p2f_add_module(pfv
-  SOURCES pore_geometry.cpp detail/throat.cpp
-  DEPS p2f::triangulation p2f::geometry)
+  SOURCES pore_geometry.cpp detail/throat.cpp steady_flow.cpp permeability.cpp
+  DEPS p2f::triangulation p2f::geometry p2f::linalg)

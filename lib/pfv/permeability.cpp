@@ -1,0 +1,86 @@
+#include "pfv/permeability.hpp"
+
+#include "core/error.hpp"
+#include "geometry/measures.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace p2f::pfv {
+
+void PermeameterParams::validate() const {
+  if (axes.empty()) throw input_error({}, "permeameter.axes", "[]", "must name at least one axis");
+  for (int a : axes)
+    if (a < 0 || a > 2) throw input_error({}, "permeameter.axes", fmt::format("{}", a), "must be x, y or z");
+  if (!(pressure_drop > 0) || !std::isfinite(pressure_drop))
+    throw input_error({}, "permeameter.pressure_drop", fmt::format("{}", pressure_drop), "must be > 0");
+  if (!(fluid_density > 0) || !std::isfinite(fluid_density))
+    throw input_error({}, "permeameter.fluid_density", fmt::format("{}", fluid_density), "must be > 0");
+  if (!(gravity > 0) || !std::isfinite(gravity))
+    throw input_error({}, "permeameter.gravity", fmt::format("{}", gravity), "must be > 0");
+}
+
+PackingMeasures measure_packing(const particles::Packing& packing) {
+  PackingMeasures m;
+  const auto& s = packing.spheres;
+  m.n_spheres = static_cast<std::int64_t>(s.n());
+  m.box_volume = packing.box.volume();
+  Real solid = 0;
+  for (std::size_t i = 0; i < s.n(); ++i) {
+    solid += geometry::sphere_volume_in_box(s.position[i], s.radius[i], packing.box);
+    m.wetted_area += geometry::sphere_area_in_box(s.position[i], s.radius[i], packing.box);
+  }
+  m.void_volume = m.box_volume - solid;
+  m.porosity = m.void_volume / m.box_volume;
+  m.d_star = m.wetted_area > 0 ? m.void_volume / m.wetted_area : 0.0;
+  m.d10 = particles::mass_quantile_diameter(s, 0.1);
+  m.specific_surface = particles::specific_surface(s);
+  m.sauter_diameter = m.specific_surface > 0 ? 6.0 / m.specific_surface : 0.0;
+  return m;
+}
+
+std::vector<Estimate> empirical_estimates(const PackingMeasures& m) {
+  const Real n = m.porosity, d10 = m.d10, Sv = m.specific_surface;
+  const Real D2 = m.d_star * m.d_star;
+  auto make = [D2](std::string name, Real K) { return Estimate{std::move(name), K, D2 > 0 ? K / D2 : 0.0}; };
+  std::vector<Estimate> out;
+  out.push_back(make("Schlichter", 0.01 * std::pow(n, 3.287) * d10 * d10));  // eq. 8
+  const Real tp = (n - 0.13) / std::cbrt(1 - n);
+  out.push_back(make("Terzaghi-Peck", 8.4e-3 * tp * tp * d10 * d10));         // eq. 9
+  out.push_back(make("Kozeny-Carman", n * n * n / (5 * Sv * Sv * (1 - n) * (1 - n))));  // eq. 10
+  // van der Hoef, Beetstra & Kuipers (2005): F = 10 phi / (1 - phi)^2 + (1 - phi)^2 (1 + 1.5 sqrt(phi)),
+  // K = (1 - phi) d^2 / (18 phi F), phi the solid fraction.
+  const Real phi = 1 - n, d = m.sauter_diameter;
+  const Real F = 10 * phi / ((1 - phi) * (1 - phi)) + (1 - phi) * (1 - phi) * (1 + 1.5 * std::sqrt(phi));
+  out.push_back(make("van der Hoef", (1 - phi) * d * d / (18 * phi * F)));
+  return out;
+}
+
+BoundaryConditions permeameter_conditions(int axis, Real pressure_drop) {
+  BoundaryConditions bc{};
+  bc[static_cast<std::size_t>(2 * axis)] = FaceCondition{true, pressure_drop};
+  bc[static_cast<std::size_t>(2 * axis + 1)] = FaceCondition{true, 0.0};
+  return bc;
+}
+
+AxisPermeability permeability_from_flow(FlowSolution flow, int axis, const Box& box,
+                                        const FlowParams& flow_params, const PermeameterParams& params,
+                                        const PackingMeasures& measures) {
+  AxisPermeability r;
+  r.axis = axis;
+  r.inflow = flow.face_inflow[static_cast<std::size_t>(2 * axis)];
+  r.outflow = flow.face_inflow[static_cast<std::size_t>(2 * axis + 1)];
+  r.mass_balance = r.inflow != 0 ? std::abs(r.inflow + r.outflow) / std::abs(r.inflow) : 0.0;
+  const Vec3 size = box.size();
+  const Real length = size[axis];
+  const Real section = size.prod() / length;
+  const Real Q = 0.5 * (r.inflow - r.outflow);
+  r.K = flow_params.viscosity * Q * length / (section * params.pressure_drop);  // eq. 7
+  r.K_star = measures.d_star > 0 ? r.K / (measures.d_star * measures.d_star) : 0.0;
+  r.hydraulic_conductivity = r.K * params.fluid_density * params.gravity / flow_params.viscosity;
+  r.flow = std::move(flow);
+  return r;
+}
+
+}  // namespace p2f::pfv

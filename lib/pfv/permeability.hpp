@@ -1,0 +1,78 @@
+#pragma once
+/// \file Permeability of a packing (docs/MODEL.md section 5): permeameter along an axis,
+/// K = mu Q L / (S dp), K* = K / D*^2, and the empirical estimates of eq. 8-10.
+
+#include "linalg/spd_solver.hpp"
+#include "particles/packing.hpp"
+#include "pfv/steady_flow.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace p2f::pfv {
+
+/// Permeameter parameters (YAML section `permeameter`, options of `pore2field perm`).
+struct PermeameterParams {
+  /// Flow axes to measure: any of 0 (x), 1 (y), 2 (z).
+  std::vector<int> axes{2};
+  /// Pressure drop p_in - p_out between the min and max faces of the axis [Pa], > 0.
+  Real pressure_drop = 1.0;
+  /// Fluid density for the hydraulic conductivity k = K rho g / mu [kg/m^3], > 0.
+  Real fluid_density = 1000.0;
+  /// Gravity for the hydraulic conductivity [m/s^2], > 0.
+  Real gravity = 9.81;
+
+  void validate() const;
+};
+
+/// Geometric measures of the packing itself (exact sphere-box intersections, not the mesh).
+struct PackingMeasures {
+  std::int64_t n_spheres = 0;
+  Real box_volume = 0;       ///< [m^3]
+  Real void_volume = 0;      ///< Box volume minus the solid inside it [m^3].
+  Real wetted_area = 0;      ///< Sphere surface inside the box [m^2].
+  Real porosity = 0;         ///< n [-]
+  Real d_star = 0;           ///< D* = void volume / wetted surface [m].
+  Real d10 = 0;              ///< Diameter 10 % finer by mass [m].
+  Real specific_surface = 0; ///< S_v: grain surface per solid volume [1/m].
+  Real sauter_diameter = 0;  ///< 6 / S_v [m].
+};
+
+/// Computes the packing's measures.
+PackingMeasures measure_packing(const particles::Packing& packing);
+
+/// An estimate of K [m^2] and K* [-].
+struct Estimate {
+  std::string name;
+  Real K = 0;
+  Real K_star = 0;
+};
+
+/// Schlichter, Terzaghi-Peck (C = 8.4e-3; 6.1e-3 and 10.7e-3 bound it), Kozeny-Carman
+/// (eq. 8-10) and the van der Hoef et al. (2005) lattice-Boltzmann correlation with the Sauter
+/// diameter. K* uses the packing's own D*.
+std::vector<Estimate> empirical_estimates(const PackingMeasures& m);
+
+/// Permeability along one axis.
+struct AxisPermeability {
+  int axis = 2;
+  Real K = 0;                ///< Intrinsic permeability [m^2].
+  Real K_star = 0;           ///< K / D*^2 [-].
+  Real hydraulic_conductivity = 0;  ///< k = K rho g / mu [m/s].
+  Real inflow = 0;           ///< Q_in through the min face [m^3/s] (> 0).
+  Real outflow = 0;          ///< Q_out through the max face [m^3/s] (< 0).
+  Real mass_balance = 0;     ///< |Q_in + Q_out| / |Q_in| [-].
+  FlowSolution flow;         ///< Pressures, throat fluxes, solver report.
+};
+
+/// Boundary conditions of a permeameter along `axis`: p_in = dp on the min face, 0 on the max
+/// face, no flux on the four others.
+BoundaryConditions permeameter_conditions(int axis, Real pressure_drop);
+
+/// K along one axis from a solved flow: K = mu Q L / (S dp), Q the mean of Q_in and -Q_out.
+AxisPermeability permeability_from_flow(FlowSolution flow, int axis, const Box& box,
+                                        const FlowParams& flow_params, const PermeameterParams& params,
+                                        const PackingMeasures& measures);
+
+}  // namespace p2f::pfv

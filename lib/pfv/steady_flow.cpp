@@ -1,0 +1,196 @@
+#include "pfv/steady_flow.hpp"
+
+#include "core/error.hpp"
+
+#include <Eigen/SparseCore>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <deque>
+
+namespace p2f::pfv {
+
+namespace {
+
+/// A conductive link between two different pores.
+struct Link {
+  std::int32_t a, b;
+  Real g;
+};
+
+constexpr std::int32_t not_imposed = -1;
+
+}  // namespace
+
+struct SteadyFlow::Impl {
+  const triangulation::PoreMesh& mesh;
+  const PoreGeometry& geometry;
+  linalg::SolverParams solver_params;
+  std::vector<std::int32_t> pore_of_cell;   // dense pore index per cell
+  std::vector<std::uint8_t> pore_walls;     // walls touched by each pore
+  std::vector<Link> links;
+  std::vector<std::vector<std::int32_t>> adjacency;  // links per pore
+  std::unique_ptr<linalg::SpdSolver> solver;
+  Real reference_g = 1.0;  // scale of the identity rows
+
+  Impl(const triangulation::PoreMesh& m, const PoreGeometry& g, const linalg::SolverParams& p);
+  std::vector<std::int32_t> imposed_face(const BoundaryConditions& bc) const;
+  std::vector<std::uint8_t> connected(const std::vector<std::int32_t>& face) const;
+};
+
+SteadyFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
+                       const linalg::SolverParams& p)
+    : mesh(m), geometry(g), solver_params(p) {
+  solver_params.validate();
+  const std::size_t n = m.n_cells();
+  std::vector<std::int32_t> dense(n, -1);
+  pore_of_cell.resize(n);
+  std::int32_t next = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto root = static_cast<std::size_t>(g.pore_of_cell[k]);
+    if (dense[root] < 0) dense[root] = next++;
+    pore_of_cell[k] = dense[root];
+  }
+  pore_walls.assign(static_cast<std::size_t>(next), 0);
+  for (std::size_t k = 0; k < n; ++k) pore_walls[static_cast<std::size_t>(pore_of_cell[k])] |= m.cell_walls[k];
+  adjacency.resize(static_cast<std::size_t>(next));
+  Real sum_g = 0;
+  for (const Throat& t : g.throats) {
+    const std::int32_t a = pore_of_cell[static_cast<std::size_t>(t.cell_a)];
+    const std::int32_t b = pore_of_cell[static_cast<std::size_t>(t.cell_b)];
+    if (a == b || !(t.conductance > 0)) continue;
+    adjacency[static_cast<std::size_t>(a)].push_back(static_cast<std::int32_t>(links.size()));
+    adjacency[static_cast<std::size_t>(b)].push_back(static_cast<std::int32_t>(links.size()));
+    links.push_back({a, b, t.conductance});
+    sum_g += t.conductance;
+  }
+  if (!links.empty()) reference_g = sum_g / static_cast<Real>(links.size());
+}
+
+/// For each pore, the face whose pressure it takes, or not_imposed.
+std::vector<std::int32_t> SteadyFlow::Impl::imposed_face(const BoundaryConditions& bc) const {
+  std::vector<std::int32_t> face(pore_walls.size(), not_imposed);
+  for (std::size_t q = 0; q < pore_walls.size(); ++q) {
+    for (int w = 0; w < triangulation::n_walls; ++w) {
+      if (!(pore_walls[q] & (1u << w)) || !bc[static_cast<std::size_t>(w)].imposed_pressure) continue;
+      if (face[q] != not_imposed && bc[static_cast<std::size_t>(face[q])].pressure != bc[static_cast<std::size_t>(w)].pressure)
+        throw RunError(fmt::format("steady flow: a pore touches faces {} and {}, which impose different "
+                                   "pressures; the box is too thin for this condition",
+                                   triangulation::wall_name(face[q]), triangulation::wall_name(w)));
+      if (face[q] == not_imposed) face[q] = w;
+    }
+  }
+  return face;
+}
+
+/// Pores reachable from an imposed pressure through conductive links.
+std::vector<std::uint8_t> SteadyFlow::Impl::connected(const std::vector<std::int32_t>& face) const {
+  std::vector<std::uint8_t> seen(face.size(), 0);
+  std::deque<std::int32_t> queue;
+  for (std::size_t q = 0; q < face.size(); ++q)
+    if (face[q] != not_imposed) {
+      seen[q] = 1;
+      queue.push_back(static_cast<std::int32_t>(q));
+    }
+  while (!queue.empty()) {
+    const std::int32_t q = queue.front();
+    queue.pop_front();
+    for (std::int32_t l : adjacency[static_cast<std::size_t>(q)]) {
+      const Link& k = links[static_cast<std::size_t>(l)];
+      const std::int32_t other = k.a == q ? k.b : k.a;
+      if (!seen[static_cast<std::size_t>(other)]) {
+        seen[static_cast<std::size_t>(other)] = 1;
+        queue.push_back(other);
+      }
+    }
+  }
+  return seen;
+}
+
+SteadyFlow::SteadyFlow(const triangulation::PoreMesh& mesh, const PoreGeometry& geometry,
+                       const linalg::SolverParams& solver)
+    : impl_(std::make_unique<Impl>(mesh, geometry, solver)) {}
+
+SteadyFlow::~SteadyFlow() = default;
+
+std::int64_t SteadyFlow::n_pores() const { return static_cast<std::int64_t>(impl_->pore_walls.size()); }
+
+FlowSolution SteadyFlow::solve(const BoundaryConditions& bc) {
+  Impl& m = *impl_;
+  bool any = false;
+  for (const auto& f : bc) any |= f.imposed_pressure;
+  if (!any) throw RunError("steady flow: no face has an imposed pressure; the pressure is undefined");
+  const std::vector<std::int32_t> face = m.imposed_face(bc);
+  const std::vector<std::uint8_t> reached = m.connected(face);
+  const std::size_t P = face.size();
+  auto is_unknown = [&](std::int32_t q) { return face[static_cast<std::size_t>(q)] == not_imposed && reached[static_cast<std::size_t>(q)]; };
+  auto fixed_pressure = [&](std::int32_t q) {
+    const std::int32_t f = face[static_cast<std::size_t>(q)];
+    return f == not_imposed ? 0.0 : bc[static_cast<std::size_t>(f)].pressure;
+  };
+
+  // Same pattern for every condition: all link entries and all diagonals, zeros included.
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(4 * m.links.size() + P);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(P));
+  for (const Link& l : m.links) {
+    const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
+    const double off = (ua && ub) ? -l.g : 0.0;
+    entries.emplace_back(l.a, l.b, off);
+    entries.emplace_back(l.b, l.a, off);
+    entries.emplace_back(l.a, l.a, ua ? l.g : 0.0);
+    entries.emplace_back(l.b, l.b, ub ? l.g : 0.0);
+    if (ua && !ub) rhs[l.a] += l.g * fixed_pressure(l.b);
+    if (ub && !ua) rhs[l.b] += l.g * fixed_pressure(l.a);
+  }
+  for (std::size_t q = 0; q < P; ++q) {
+    const auto qi = static_cast<std::int32_t>(q);
+    const bool unknown = is_unknown(qi);
+    entries.emplace_back(qi, qi, unknown ? 0.0 : m.reference_g);
+    if (!unknown) rhs[qi] = m.reference_g * fixed_pressure(qi);
+  }
+  linalg::SparseMatrix A(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
+  A.setFromTriplets(entries.begin(), entries.end());
+  A.makeCompressed();
+
+  if (!m.solver) {
+    m.solver = linalg::SpdSolver::create(m.solver_params, static_cast<std::int64_t>(P));
+    if (Status s = m.solver->analyse(A); !s.ok()) throw RunError("steady flow: pressure system: " + s.message);
+  }
+  if (Status s = m.solver->factorise(A); !s.ok()) throw RunError("steady flow: pressure system: " + s.message);
+  Eigen::VectorXd p;
+  if (Status s = m.solver->solve(rhs, p); !s.ok()) throw RunError("steady flow: pressure system: " + s.message);
+
+  FlowSolution out;
+  out.solver = m.solver->report();
+  out.n_unknowns = static_cast<std::int64_t>(P);
+  const std::size_t n = m.mesh.n_cells();
+  out.cell_pressure.resize(n);
+  out.isolated.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t q = m.pore_of_cell[k];
+    const bool iso = !reached[static_cast<std::size_t>(q)];
+    out.isolated[k] = iso ? 1 : 0;
+    out.cell_pressure[k] = iso ? 0.0 : p[q];
+    if (iso) {
+      ++out.n_isolated_cells;
+      out.isolated_void_volume += m.geometry.void_volume[k];
+    }
+  }
+  out.throat_flux.resize(m.geometry.throats.size());
+  for (std::size_t t = 0; t < m.geometry.throats.size(); ++t) {
+    const Throat& th = m.geometry.throats[t];
+    out.throat_flux[t] = th.conductance * (out.cell_pressure[static_cast<std::size_t>(th.cell_a)] -
+                                           out.cell_pressure[static_cast<std::size_t>(th.cell_b)]);
+  }
+  for (const Link& l : m.links) {
+    const std::int32_t fa = face[static_cast<std::size_t>(l.a)], fb = face[static_cast<std::size_t>(l.b)];
+    if (fa == fb) continue;
+    const double q_ab = l.g * (p[l.a] - p[l.b]);
+    if (fa != not_imposed) out.face_inflow[static_cast<std::size_t>(fa)] += q_ab;
+    if (fb != not_imposed) out.face_inflow[static_cast<std::size_t>(fb)] -= q_ab;
+  }
+  return out;
+}
+
+}  // namespace p2f::pfv
