@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "geometry/measures.hpp"
+#include "triangulation/triangulate.hpp"
 
 #include <fmt/format.h>
 
@@ -80,6 +81,40 @@ AxisPermeability permeability_from_flow(FlowSolution flow, int axis, const Box& 
   r.K_star = measures.d_star > 0 ? r.K / (measures.d_star * measures.d_star) : 0.0;
   r.hydraulic_conductivity = r.K * params.fluid_density * params.gravity / flow_params.viscosity;
   r.flow = std::move(flow);
+  return r;
+}
+
+PermeabilityReport measure_permeability(const particles::Packing& packing, const FlowParams& flow,
+                                        const PermeameterParams& permeameter,
+                                        const linalg::SolverParams& solver) {
+  flow.validate();
+  permeameter.validate();
+  solver.validate();
+  PermeabilityReport r;
+  Stopwatch clock;
+  r.mesh = triangulation::triangulate(packing);
+  r.times.add("triangulate", clock.seconds());
+  clock.restart();
+  r.geometry = compute_pore_geometry(r.mesh, packing.spheres, flow);
+  r.measures = measure_packing(packing);
+  r.estimates = empirical_estimates(r.measures);
+  r.times.add("geometry", clock.seconds());
+  r.n_hidden_spheres = static_cast<std::int64_t>(r.mesh.hidden_spheres.size());
+  r.n_cells = static_cast<std::int64_t>(r.mesh.n_cells());
+  r.n_throats = static_cast<std::int64_t>(r.geometry.throats.size());
+  r.geometry_summary = r.geometry.summary();
+
+  SteadyFlow steady(r.mesh, r.geometry, solver);
+  r.n_pores = steady.n_pores();
+  for (int axis : permeameter.axes) {
+    FlowSolution f = steady.solve(permeameter_conditions(axis, permeameter.pressure_drop));
+    r.times.add("assemble", f.assemble_s);
+    if (r.axes.empty()) r.times.add("analyse", f.solver.analyse_s);  // once per pattern
+    r.times.add("factorise", f.solver.factorise_s);
+    r.times.add("solve", f.solver.solve_s);
+    r.times.add("fluxes", f.flux_s);
+    r.axes.push_back(permeability_from_flow(std::move(f), axis, packing.box, flow, permeameter, r.measures));
+  }
   return r;
 }
 

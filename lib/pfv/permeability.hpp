@@ -4,6 +4,7 @@
 
 #include "linalg/spd_solver.hpp"
 #include "particles/packing.hpp"
+#include "core/timer.hpp"
 #include "pfv/steady_flow.hpp"
 
 #include <array>
@@ -74,5 +75,26 @@ BoundaryConditions permeameter_conditions(int axis, Real pressure_drop);
 AxisPermeability permeability_from_flow(FlowSolution flow, int axis, const Box& box,
                                         const FlowParams& flow_params, const PermeameterParams& params,
                                         const PackingMeasures& measures);
+
+/// Everything `pore2field perm` reports.
+struct PermeabilityReport {
+  PackingMeasures measures;
+  std::vector<Estimate> estimates;
+  std::vector<AxisPermeability> axes;
+  std::int64_t n_hidden_spheres = 0;
+  std::int64_t n_cells = 0;
+  std::int64_t n_pores = 0;       ///< Cells merged where power centres coincide.
+  std::int64_t n_throats = 0;
+  std::string geometry_summary;   ///< Merged, blocked and degenerate counts.
+  PhaseTimes times;               ///< triangulate, geometry, assemble, analyse, factorise, solve, fluxes [s].
+  PoreGeometry geometry;          ///< Kept for output files.
+  triangulation::PoreMesh mesh;   ///< Kept for output files.
+};
+
+/// The whole permeameter: triangulation, pore geometry, one pressure solve per axis (one mesh,
+/// one sparsity pattern, one symbolic analysis), K, K*, estimates, timings.
+PermeabilityReport measure_permeability(const particles::Packing& packing, const FlowParams& flow,
+                                        const PermeameterParams& permeameter,
+                                        const linalg::SolverParams& solver);
 
 }  // namespace p2f::pfv

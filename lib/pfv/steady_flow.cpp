@@ -1,6 +1,7 @@
 #include "pfv/steady_flow.hpp"
 
 #include "core/error.hpp"
+#include "core/timer.hpp"
 
 #include <Eigen/SparseCore>
 #include <fmt/format.h>
@@ -120,6 +121,7 @@ FlowSolution SteadyFlow::solve(const BoundaryConditions& bc) {
   bool any = false;
   for (const auto& f : bc) any |= f.imposed_pressure;
   if (!any) throw RunError("steady flow: no face has an imposed pressure; the pressure is undefined");
+  Stopwatch clock;
   const std::vector<std::int32_t> face = m.imposed_face(bc);
   const std::vector<std::uint8_t> reached = m.connected(face);
   const std::size_t P = face.size();
@@ -152,6 +154,7 @@ FlowSolution SteadyFlow::solve(const BoundaryConditions& bc) {
   linalg::SparseMatrix A(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
   A.setFromTriplets(entries.begin(), entries.end());
   A.makeCompressed();
+  const double assemble_s = clock.seconds();
 
   if (!m.solver) {
     m.solver = linalg::SpdSolver::create(m.solver_params, static_cast<std::int64_t>(P));
@@ -161,7 +164,9 @@ FlowSolution SteadyFlow::solve(const BoundaryConditions& bc) {
   Eigen::VectorXd p;
   if (Status s = m.solver->solve(rhs, p); !s.ok()) throw RunError("steady flow: pressure system: " + s.message);
 
+  clock.restart();
   FlowSolution out;
+  out.assemble_s = assemble_s;
   out.solver = m.solver->report();
   out.n_unknowns = static_cast<std::int64_t>(P);
   const std::size_t n = m.mesh.n_cells();
@@ -190,6 +195,8 @@ FlowSolution SteadyFlow::solve(const BoundaryConditions& bc) {
     if (fa != not_imposed) out.face_inflow[static_cast<std::size_t>(fa)] += q_ab;
     if (fb != not_imposed) out.face_inflow[static_cast<std::size_t>(fb)] -= q_ab;
   }
+  if (!p.allFinite()) throw RunError("steady flow: the pressure solution is not finite");
+  out.flux_s = clock.seconds();
   return out;
 }
 

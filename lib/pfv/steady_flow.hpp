@@ -37,6 +37,8 @@ struct FlowSolution {
   std::int64_t n_isolated_cells = 0;   ///< Cells without a path to an imposed pressure.
   Real isolated_void_volume = 0.0;     ///< Their void volume [m^3].
   linalg::SolveReport solver;          ///< Solver outcome and timings.
+  double assemble_s = 0.0;             ///< Time to assemble the system [s].
+  double flux_s = 0.0;                 ///< Time to compute the fluxes [s].
 };
 
 /// Assembles and solves the steady pressure problem on one mesh, for as many boundary
