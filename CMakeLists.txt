@@ -41,6 +41,7 @@ endif()
 
 # ---- modules (dependency order) ------------------------------------------
 add_subdirectory(lib/core)
+add_subdirectory(lib/linalg)
 add_subdirectory(lib/geometry)
 add_subdirectory(lib/particles)
 add_subdirectory(lib/triangulation)

@@ -30,6 +30,11 @@ if(_geometry_tests)
   p2f_add_test_suite(geometry SOURCES ${_geometry_tests} DEPS p2f::geometry)
 endif()
 
+file(GLOB _linalg_tests CONFIGURE_DEPENDS unit/linalg/*.cpp)
+if(_linalg_tests)
+  p2f_add_test_suite(linalg SOURCES ${_linalg_tests} DEPS p2f::linalg)
+endif()
+
 file(GLOB _particles_tests CONFIGURE_DEPENDS unit/particles/*.cpp)
 if(_particles_tests)
   p2f_add_test_suite(particles SOURCES ${_particles_tests} DEPS p2f::particles)

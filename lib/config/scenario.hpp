@@ -6,11 +6,13 @@
 ///   cloud:  particles::LooseCloudParams
 ///   output: io::OutputParams
 
+#include "core/error.hpp"
 #include "io/output_params.hpp"
 #include "particles/loose_cloud.hpp"
 #include "particles/psd.hpp"
 
 #include <string>
+#include <vector>
 
 namespace p2f::config {
 
@@ -31,5 +33,10 @@ Scenario load_scenario(const std::string& path);
 
 /// Same, from YAML text; `name` stands for the file name in messages.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& name);
+
+/// Full key path of every setting in `scenario.resolved_yaml` ("psd.kind", "psd.diameter", ...,
+/// "output.write_text"), in file order. Every path is documented in docs/config.md (a test
+/// checks it).
+std::vector<std::string> resolved_key_paths(const Scenario& scenario);
 
 }  // namespace p2f::config

@@ -7,14 +7,16 @@ namespace p2f::io {
 
 /// Output options.
 struct OutputParams {
-  /// Folder for every output file; created when missing.
+  /// Folder for every output file; created when missing. Non-empty.
   std::string directory = "p2f_out";
   /// Stem of the output files: `<name>.h5`, `<name>.xdmf`, `<name>_packing.h5`, `<name>.log`.
+  /// A plain file name: non-empty, no '/', not starting with '.'.
   std::string name = "result";
   /// Also write the packing as `x y z r` text (`<name>_packing.txt`).
   bool write_text = true;
 
-  /// Throws InputError (without location) naming the first rule broken.
+  /// Throws InputError (without location) naming the first rule broken, e.g.
+  /// `output.name = a/b (must be a plain file stem without '/'; ...)`.
   void validate() const;
 };
 

@@ -1,0 +1,5 @@
+# bench_linalg: cost of the SPD solvers on PFV-shaped systems (CSV + JSON metadata).
+add_executable(p2f_bench_linalg bench_linalg.cpp)
+set_target_properties(p2f_bench_linalg PROPERTIES OUTPUT_NAME bench_linalg)
+target_link_libraries(p2f_bench_linalg PRIVATE p2f::linalg)
+p2f_apply_common(p2f_bench_linalg)

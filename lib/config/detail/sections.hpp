@@ -1,0 +1,20 @@
+#pragma once
+/// \file One reader per Params struct: reads the section's keys (named as the struct's fields),
+/// rejects unknown keys, then runs the struct's validate() with the errors located in the file.
+/// A new module's Params gets an overload here, defined in `<module>_sections.cpp`.
+
+#include "config/detail/map_reader.hpp"
+#include "io/output_params.hpp"
+#include "particles/loose_cloud.hpp"
+#include "particles/psd.hpp"
+
+namespace p2f::config::detail {
+
+/// YAML section `psd` (docs/config.md).
+void read_section(MapReader& r, particles::PsdParams& p);
+/// YAML section `cloud` (docs/config.md).
+void read_section(MapReader& r, particles::LooseCloudParams& p);
+/// YAML section `output` (docs/config.md).
+void read_section(MapReader& r, io::OutputParams& p);
+
+}  // namespace p2f::config::detail

@@ -1,0 +1,15 @@
+// YAML section of lib/io: `output` (keys = field names, docs/config.md).
+
+#include "config/detail/sections.hpp"
+
+namespace p2f::config::detail {
+
+void read_section(MapReader& r, io::OutputParams& p) {
+  r.string("directory", p.directory);
+  r.string("name", p.name);
+  r.boolean("write_text", p.write_text);
+  r.finish();
+  r.check([&] { p.validate(); });
+}
+
+}  // namespace p2f::config::detail

@@ -1,0 +1,50 @@
+#pragma once
+/// \file What every pore2field HDF5 file has: root attributes `format` and `format_version`,
+/// and the `/metadata` group (private to lib/io).
+///
+/// `/metadata` layout: string attributes `kind`, `version`, `git_commit`, `command_line`,
+/// `date`, `host`; scalar string dataset `resolved_config` (a dataset, not an attribute, so
+/// that a long configuration does not hit HDF5's 64 KiB attribute limit).
+
+#include "io/detail/hdf5_handles.hpp"
+#include "io/metadata.hpp"
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+
+namespace p2f::io::detail {
+
+/// Root `format` attribute of a packing file.
+inline constexpr std::string_view packing_format = "pore2field-packing";
+/// Root `format` attribute of a results file.
+inline constexpr std::string_view results_format = "pore2field-results";
+/// Root `format_version` attribute written by this version (readers accept <= this).
+inline constexpr std::int64_t format_version = 1;
+
+/// Writes the root attributes and `/metadata` (kind = "packing" for packing_format, ...).
+void write_header(hid_t file, std::string_view format, const FileMetadata& meta);
+/// Reads `/metadata`; fields that are absent stay empty.
+FileMetadata read_metadata(hid_t file);
+
+/// Opens a user-supplied HDF5 file read-only. InputError "'x' (no such file)",
+/// "'x' is not an HDF5 file", or "x: <HDF5 message>" when it cannot be opened.
+Handle open_user_file(const std::string& path);
+
+/// The root `format` attribute. InputError naming the file when it is missing, does not start
+/// with "pore2field-", or `format_version` is missing or newer than this reader.
+std::string pore2field_format(hid_t file, const std::string& path);
+
+/// Calls `f()`; an Hdf5Error escaping from it becomes an InputError "path: message" (a user
+/// file that HDF5 cannot read is bad input).
+template <class F>
+decltype(auto) reading_user_file(const std::string& path, F&& f) {
+  try {
+    return std::forward<F>(f)();
+  } catch (const Hdf5Error& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+}  // namespace p2f::io::detail

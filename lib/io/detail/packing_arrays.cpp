@@ -1,0 +1,98 @@
+#include "io/detail/packing_arrays.hpp"
+
+#include "core/error.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace p2f::io::detail {
+
+namespace {
+
+std::string item(std::string_view dataset, std::size_t i) { return fmt::format("{}[{}]", dataset, i); }
+
+void check_box(const PackingArrays& a, const std::string& file) {
+  static constexpr std::array<const char*, 3> axis{"x", "y", "z"};
+  for (std::size_t d = 0; d < 3; ++d) {
+    if (!std::isfinite(a.lo[d]))
+      throw input_error({file}, item("/box/lo", d), fmt::format("{}", a.lo[d]), "must be finite");
+    if (!std::isfinite(a.hi[d]))
+      throw input_error({file}, item("/box/hi", d), fmt::format("{}", a.hi[d]), "must be finite");
+    if (!(a.lo[d] < a.hi[d]))
+      throw input_error({file}, item("/box/hi", d), fmt::format("{}", a.hi[d]),
+                        fmt::format("must be > /box/lo[{}] = {}", d, a.lo[d]));
+    if (!std::isfinite(a.hi[d] - a.lo[d]))
+      throw input_error({file}, item("/box/hi", d), fmt::format("{}", a.hi[d]),
+                        fmt::format("the box edge along {} must be finite", axis[d]));
+  }
+}
+
+void check_spheres(const PackingArrays& a, const std::string& file) {
+  for (std::size_t k = 0; k < a.position.size(); ++k)
+    if (!std::isfinite(a.position[k]))
+      throw input_error({file}, fmt::format("/spheres/position[{}][{}]", k / 3, k % 3),
+                        fmt::format("{}", a.position[k]), "must be finite");
+  for (std::size_t i = 0; i < a.radius.size(); ++i)
+    if (!(std::isfinite(a.radius[i]) && a.radius[i] > 0))
+      throw input_error({file}, item("/spheres/radius", i), fmt::format("{}", a.radius[i]),
+                        "must be finite and > 0");
+  constexpr std::int64_t max_id = std::numeric_limits<std::int64_t>::max() - 1;
+  std::unordered_map<std::int64_t, std::size_t> first;
+  first.reserve(a.id.size());
+  for (std::size_t i = 0; i < a.id.size(); ++i) {
+    if (a.id[i] < 0 || a.id[i] > max_id)
+      throw input_error({file}, item("/spheres/id", i), std::to_string(a.id[i]),
+                        fmt::format("must be in [0, {}]", max_id));
+    const auto [it, inserted] = first.emplace(a.id[i], i);
+    if (!inserted)
+      throw input_error({file}, item("/spheres/id", i), std::to_string(a.id[i]),
+                        fmt::format("must be unique; also /spheres/id[{}]", it->second));
+  }
+}
+
+}  // namespace
+
+PackingArrays to_arrays(const particles::Packing& packing) {
+  const particles::ParticleSet& s = packing.spheres;
+  if (s.position.size() != s.n() || s.radius.size() != s.n())
+    throw RunError(fmt::format("packing arrays out of step: {} ids, {} positions, {} radii",
+                               s.n(), s.position.size(), s.radius.size()));
+  PackingArrays a;
+  a.lo = {packing.box.lo.x(), packing.box.lo.y(), packing.box.lo.z()};
+  a.hi = {packing.box.hi.x(), packing.box.hi.y(), packing.box.hi.z()};
+  a.position.resize(3 * s.n());
+  for (std::size_t i = 0; i < s.n(); ++i)
+    for (std::size_t d = 0; d < 3; ++d) a.position[3 * i + d] = s.position[i][static_cast<int>(d)];
+  a.radius = s.radius;
+  a.id = s.id;
+  return a;
+}
+
+void check_packing_arrays(const PackingArrays& a, const std::string& file) {
+  if (a.lo.size() != 3 || a.hi.size() != 3)
+    throw input_error({file}, "", "/box", "/box/lo and /box/hi must have shape (3)");
+  if (a.position.size() != 3 * a.n() || a.radius.size() != a.n())
+    throw input_error({file}, "", "/spheres",
+                      fmt::format("/spheres/position, radius and id must describe the same "
+                                  "spheres: {} positions, {} radii, {} ids",
+                                  a.position.size() / 3, a.radius.size(), a.n()));
+  if (a.n() == 0) throw input_error({file}, "", "/spheres", "must contain at least one sphere");
+  check_box(a, file);
+  check_spheres(a, file);
+}
+
+particles::Packing from_arrays(const PackingArrays& a) {
+  particles::Packing packing;
+  packing.box.lo = Vec3(a.lo[0], a.lo[1], a.lo[2]);
+  packing.box.hi = Vec3(a.hi[0], a.hi[1], a.hi[2]);
+  for (std::size_t i = 0; i < a.n(); ++i)
+    packing.spheres.add(Vec3(a.position[3 * i], a.position[3 * i + 1], a.position[3 * i + 2]),
+                        a.radius[i], 0.0, a.id[i]);
+  return packing;
+}
+
+}  // namespace p2f::io::detail

@@ -1,0 +1,266 @@
+/// \file Direct backend: CHOLMOD supernodal Cholesky A = L L' (Chen, Davis, Hager, Rajamanickam,
+/// ACM TOMS 35(3) 2008) with a METIS nested-dissection ordering, BLAS-3 kernels from OpenBLAS.
+///
+/// Why the 64-bit (`cholmod_l_*`) interface although Eigen's indices are `int`: for 3-D
+/// problems nnz(L) grows like n^(4/3) and passes 2^31 entries near 2-3 million unknowns, where
+/// the `int` interface fails with CHOLMOD_TOO_LARGE. The lower triangle is copied once per
+/// analyse (indices) and per factorise (values), O(nnz(A)), negligible beside the factorisation;
+/// the copy also serves the residual checks of solve().
+
+#include "core/error.hpp"
+#include "linalg/detail/backends.hpp"
+#include "linalg/detail/blas.hpp"
+#include "linalg/detail/solver_base.hpp"
+
+#include <cholmod.h>
+#include <fmt/format.h>
+
+#include <memory>
+#include <vector>
+
+namespace p2f::linalg::detail {
+namespace {
+
+using Long = SuiteSparse_long;
+
+/// cholmod_common, started and finished with the object.
+struct Common {
+  cholmod_common c{};
+  Common() {
+    cholmod_l_start(&c);
+    c.print = 0;                           // CHOLMOD prints nothing; statuses are mapped below
+    c.nmethods = 1;                        // one ordering, no search:
+    c.method[0].ordering = CHOLMOD_METIS;  // METIS_NodeND nested dissection
+    c.postorder = 1;                       // weighted postorder of the elimination tree
+    c.supernodal = CHOLMOD_SUPERNODAL;     // always supernodal (BLAS-3) LL'
+    c.final_ll = 1;
+    c.quick_return_if_not_posdef = 1;
+  }
+  ~Common() { cholmod_l_finish(&c); }
+  Common(const Common&) = delete;
+  Common& operator=(const Common&) = delete;
+};
+
+struct FactorDeleter {
+  cholmod_common* common;
+  void operator()(cholmod_factor* factor) const { cholmod_l_free_factor(&factor, common); }
+};
+using FactorPtr = std::unique_ptr<cholmod_factor, FactorDeleter>;
+
+/// Dense work vectors cholmod_l_solve2 allocates on first use and reuses afterwards.
+struct SolveWorkspace {
+  cholmod_common* common;
+  cholmod_dense* x = nullptr;
+  cholmod_dense* y = nullptr;
+  cholmod_dense* e = nullptr;
+  explicit SolveWorkspace(cholmod_common* c) : common(c) {}
+  ~SolveWorkspace() {
+    cholmod_l_free_dense(&x, common);
+    cholmod_l_free_dense(&y, common);
+    cholmod_l_free_dense(&e, common);
+  }
+  SolveWorkspace(const SolveWorkspace&) = delete;
+  SolveWorkspace& operator=(const SolveWorkspace&) = delete;
+};
+
+std::string_view status_name(int status) {
+  switch (status) {
+    case CHOLMOD_NOT_INSTALLED: return "method not installed";
+    case CHOLMOD_OUT_OF_MEMORY: return "out of memory";
+    case CHOLMOD_TOO_LARGE: return "integer overflow (problem too large)";
+    case CHOLMOD_INVALID: return "invalid input";
+    case CHOLMOD_GPU_PROBLEM: return "GPU failure";
+    case CHOLMOD_NOT_POSDEF: return "matrix not positive definite";
+    case CHOLMOD_DSMALL: return "tiny diagonal entry";
+  }
+  return "unknown status";
+}
+
+std::string_view ordering_name(int ordering) {
+  switch (ordering) {
+    case CHOLMOD_NATURAL: return "natural";
+    case CHOLMOD_GIVEN: return "given";
+    case CHOLMOD_AMD: return "amd";
+    case CHOLMOD_METIS: return "metis";
+    case CHOLMOD_NESDIS: return "nesdis";
+    case CHOLMOD_COLAMD: return "colamd";
+    case CHOLMOD_POSTORDERED: return "postordered";
+  }
+  return "unknown";
+}
+
+/// CHOLMOD failures that are not a property of the matrix (memory, size, installation) stop
+/// the run: docs/CONVENTIONS.md "run-time failure".
+[[noreturn]] void throw_cholmod_error(const char* call, int status, Long n) {
+  throw RunError(fmt::format("linalg: CHOLMOD {} failed for {} unknowns: {} (status {})", call,
+                             n, status_name(status), status));
+}
+
+/// y = A x for the symmetric A whose lower triangle (with diagonal) is stored column-wise.
+void symmetric_lower_multiply(const std::vector<Long>& col_ptr, const std::vector<Long>& row,
+                              const std::vector<double>& value, const Eigen::VectorXd& x,
+                              Eigen::VectorXd& y) {
+  y.setZero(x.size());
+  for (Eigen::Index j = 0; j < x.size(); ++j) {
+    double yj = 0.0;
+    for (Long p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
+      const Long i = row[p];
+      y[i] += value[p] * x[j];
+      if (i != j) yj += value[p] * x[i];
+    }
+    y[j] += yj;
+  }
+}
+
+class CholmodSolver final : public SolverBase {
+ public:
+  explicit CholmodSolver(const SolverParams& params)
+      : SolverBase(params, SolverKind::cholmod),
+        factor_(nullptr, FactorDeleter{&common_.c}),
+        workspace_(&common_.c) {}
+
+ private:
+  Status analyse_impl(const SparseMatrix& A) override;
+  Status factorise_impl(const SparseMatrix& A) override;
+  SolveOutcome solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+
+  cholmod_sparse lower_view();
+  void solve_into(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  double relative_residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x);
+  long long factor_bytes() const;
+
+  Common common_;  // first member: destroyed last
+  FactorPtr factor_;
+  SolveWorkspace workspace_;
+  std::vector<Long> col_ptr_;    // lower triangle of A, column-wise, with the diagonal
+  std::vector<Long> row_index_;
+  std::vector<double> values_;
+  Eigen::VectorXd residual_;     // work vectors of solve()
+  Eigen::VectorXd correction_;
+};
+
+cholmod_sparse CholmodSolver::lower_view() {
+  cholmod_sparse view{};
+  view.nrow = view.ncol = col_ptr_.size() - 1;
+  view.nzmax = row_index_.size();
+  view.p = col_ptr_.data();
+  view.i = row_index_.data();
+  view.x = values_.data();
+  view.stype = -1;  // symmetric, lower triangle stored
+  view.itype = CHOLMOD_LONG;
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  return view;
+}
+
+Status CholmodSolver::analyse_impl(const SparseMatrix& A) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  col_ptr_.assign(1, 0);
+  row_index_.clear();
+  for (int col = 0; col < A.cols(); ++col) {
+    for (int p = outer[col]; p < outer[col + 1]; ++p)
+      if (inner[p] >= col) row_index_.push_back(inner[p]);
+    col_ptr_.push_back(static_cast<Long>(row_index_.size()));
+  }
+  values_.assign(row_index_.size(), 0.0);  // the analysis reads the pattern only
+  cholmod_sparse view = lower_view();
+  factor_.reset(cholmod_l_analyze(&view, &common_.c));
+  if (!factor_) throw_cholmod_error("analyze", common_.c.status, A.rows());
+  SolveReport& r = report_fields();
+  r.ordering = ordering_name(factor_->ordering);
+  r.factor_nonzeros = common_.c.lnz;
+  r.factor_bytes = 0;
+  return Status::success();
+}
+
+Status CholmodSolver::factorise_impl(const SparseMatrix& A) {
+  const int* outer = A.outerIndexPtr();
+  const int* inner = A.innerIndexPtr();
+  const double* values = A.valuePtr();
+  std::size_t k = 0;
+  for (int col = 0; col < A.cols(); ++col)
+    for (int p = outer[col]; p < outer[col + 1]; ++p)
+      if (inner[p] >= col) values_[k++] = values[p];
+  set_blas_threads(params().threads);
+  cholmod_sparse view = lower_view();
+  const int ok = cholmod_l_factorize(&view, factor_.get(), &common_.c);
+  const int status = common_.c.status;
+  report_fields().factor_bytes = factor_bytes();
+  if (status == CHOLMOD_NOT_POSDEF) {
+    const auto minor = static_cast<Long>(factor_->minor);
+    const Long column = static_cast<const Long*>(factor_->Perm)[minor];
+    return Status::failure(
+        StatusCode::singular,
+        fmt::format("linalg: the matrix is not positive definite: the Cholesky factorisation "
+                    "broke down at column {} (pivot {} of {} in METIS order); singular (a "
+                    "cluster without imposed pressure?) or indefinite",
+                    column, minor, A.rows()));
+  }
+  if (!ok || status < CHOLMOD_OK) throw_cholmod_error("factorize", status, A.rows());
+  return Status::success();
+}
+
+long long CholmodSolver::factor_bytes() const {
+  const cholmod_factor& L = *factor_;
+  const auto n = static_cast<long long>(L.n);
+  if (!L.is_super) return static_cast<long long>(L.nzmax) * (8 + 8) + 5 * n * 8;
+  const auto nsuper = static_cast<long long>(L.nsuper);
+  // values + row patterns + super/pi/px + Perm and ColCount
+  return static_cast<long long>(L.xsize) * 8 + static_cast<long long>(L.ssize) * 8 +
+         3 * (nsuper + 1) * 8 + 2 * n * 8;
+}
+
+void CholmodSolver::solve_into(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  cholmod_dense rhs{};
+  rhs.nrow = rhs.d = rhs.nzmax = static_cast<std::size_t>(b.size());
+  rhs.ncol = 1;
+  rhs.x = const_cast<double*>(b.data());  // read only
+  rhs.xtype = CHOLMOD_REAL;
+  rhs.dtype = CHOLMOD_DOUBLE;
+  if (!cholmod_l_solve2(CHOLMOD_A, factor_.get(), &rhs, nullptr, &workspace_.x, nullptr,
+                        &workspace_.y, &workspace_.e, &common_.c))
+    throw_cholmod_error("solve2", common_.c.status, b.size());
+  x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(workspace_.x->x), b.size());
+}
+
+double CholmodSolver::relative_residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
+  symmetric_lower_multiply(col_ptr_, row_index_, values_, x, residual_);
+  residual_ = b - residual_;
+  return residual_.norm() / b.norm();
+}
+
+SolveOutcome CholmodSolver::solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  set_blas_threads(params().threads);
+  solve_into(b, x);
+  SolveOutcome out;
+  out.relative_residual = relative_residual(b, x);
+  // Iterative refinement x <- x + A^-1 (b - A x) with the same factor, kept while it helps.
+  while (out.relative_residual > params().relative_tolerance &&
+         out.iterations < params().max_refinement_steps) {
+    solve_into(residual_, correction_);
+    correction_ += x;
+    const double refined = relative_residual(b, correction_);
+    if (!(refined < out.relative_residual)) break;
+    x.swap(correction_);
+    out.relative_residual = refined;
+    ++out.iterations;
+  }
+  if (out.relative_residual <= params().relative_tolerance) return out;
+  out.status = Status::failure(
+      StatusCode::not_converged,
+      fmt::format("linalg: CHOLMOD reached a relative residual of {:.3g} (> {:.3g}) after {} "
+                  "refinement steps; the matrix is too ill-conditioned for this tolerance",
+                  out.relative_residual, params().relative_tolerance, out.iterations));
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<SpdSolver> make_cholmod_solver(const SolverParams& params) {
+  return std::make_unique<CholmodSolver>(params);
+}
+
+}  // namespace p2f::linalg::detail

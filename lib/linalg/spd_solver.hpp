@@ -1,0 +1,162 @@
+#pragma once
+/// \file Sparse symmetric positive definite (SPD) solvers behind one interface.
+///
+/// Solves A x = b for the pore pressure system of docs/MODEL.md section 4
+/// (sum_j g_ij (p_i - p_j) + beta_i p_i = q_i, Dirichlet pores eliminated), an SPD M-matrix
+/// once every connected cluster touches an imposed pressure.
+///
+/// Life cycle, as Eigen's sparse solvers: `analyse()` once per sparsity pattern,
+/// `factorise()` for every new set of values on that pattern, `solve()` for as many right-hand
+/// sides as needed. Numerical failures are returned as a `p2f::Status` (never thrown, never an
+/// abort); the last outcome and timings are kept in `report()`.
+///
+/// Matrix convention: **the full symmetric matrix** (both triangles stored), as an
+/// `Eigen::SparseMatrix<double>` (column major, `int` indices) in compressed mode with sorted
+/// inner indices (what `setFromTriplets()` and `makeCompressed()` give). The full matrix is what
+/// a matrix-vector product and the AMG backend need; the direct backend reads only its lower
+/// triangle. A matrix whose strictly lower and strictly upper triangles hold different numbers of
+/// entries (e.g. a lower triangle only) is rejected with `invalid_input`; numerical symmetry is
+/// asserted in debug builds only (docs/CONVENTIONS.md, "expensive invariant").
+///
+/// Backends: CHOLMOD supernodal LL' with METIS nested-dissection ordering (direct, factor
+/// reused for every right-hand side), and hypre BoomerAMG-preconditioned conjugate gradients.
+
+#include "core/error.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+
+namespace p2f::linalg {
+
+/// The sparse matrix type every linalg function takes: column major, `int` indices.
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+/// Which backend solves the system.
+enum class SolverKind {
+  automatic,  ///< `cholmod` up to SolverParams::direct_max_unknowns unknowns, `amg_cg` above.
+  cholmod,    ///< Direct: CHOLMOD supernodal Cholesky LL', METIS ordering.
+  amg_cg,     ///< Iterative: hypre PCG preconditioned by one BoomerAMG V-cycle.
+};
+
+/// Name of a solver kind as written in YAML ("automatic", "cholmod", "amg_cg").
+std::string_view to_string(SolverKind kind);
+
+/// Parses a YAML name of a solver kind; throws InputError naming the valid names.
+SolverKind solver_kind_from_string(std::string_view name);
+
+/// Largest system [unknowns] that `automatic` gives to CHOLMOD. Measured on the PFV-shaped
+/// systems of benchmarks/linalg (random geometric graph, ~7 neighbours, 3 decades of
+/// conductance): see the measurements and the reasoning in spd_solver.cpp.
+inline constexpr std::int64_t default_direct_max_unknowns = 200000;
+
+/// Options of the linear solver (YAML section `linear_solver`).
+struct SolverParams {
+  /// Backend; `automatic` chooses by system size (see `direct_max_unknowns`).
+  SolverKind kind = SolverKind::automatic;
+  /// Required relative residual ||b - A x||_2 / ||b||_2 [-], in (0, 1). The CG stopping
+  /// criterion for `amg_cg`; for `cholmod` the target of iterative refinement (up to
+  /// `max_refinement_steps` steps) when the plain triangular solves miss it.
+  double relative_tolerance = 1e-10;
+  /// Most conjugate-gradient iterations per solve for `amg_cg` [-], >= 1.
+  int max_iterations = 1000;
+  /// Most iterative-refinement steps per solve for `cholmod` [-], >= 0.
+  int max_refinement_steps = 2;
+  /// BLAS threads for the direct backend [-], >= 0; 0 keeps the process's setting
+  /// (OPENBLAS_NUM_THREADS, or all cores). Applied process-wide through
+  /// openblas_set_num_threads when a CHOLMOD solver factorises. The AMG backend always runs on
+  /// one core (Debian's hypre is built without OpenMP), so it ignores this.
+  int threads = 0;
+  /// Largest number of unknowns `automatic` solves with CHOLMOD [-], >= 0.
+  std::int64_t direct_max_unknowns = default_direct_max_unknowns;
+
+  /// Throws InputError (without location) naming the first rule broken, e.g.
+  /// `linear_solver.relative_tolerance = 0 (must be in (0, 1))`.
+  void validate() const;
+};
+
+/// Outcome and cost of the most recent call of each phase of one solver.
+struct SolveReport {
+  /// Backend in use (never `automatic`).
+  SolverKind used = SolverKind::cholmod;
+  /// Outcome of the most recent analyse(), factorise() or solve().
+  Status status;
+  /// Most recent solve: CG iterations (amg_cg) or refinement steps (cholmod) [-].
+  int iterations = 0;
+  /// Most recent solve: true relative residual ||b - A x||_2 / ||b||_2 [-], recomputed from
+  /// the matrix (not the recursively updated CG residual); 0 when b = 0.
+  double relative_residual = 0.0;
+  /// Wall-clock time of the most recent analyse() [s]: ordering and symbolic factorisation
+  /// (cholmod), pattern checks only (amg_cg).
+  double analyse_s = 0.0;
+  /// Wall-clock time of the most recent factorise() [s]: numeric factorisation (cholmod),
+  /// matrix copy and BoomerAMG setup (amg_cg).
+  double factorise_s = 0.0;
+  /// Wall-clock time of the most recent solve() [s].
+  double solve_s = 0.0;
+  /// Memory of the Cholesky factor L (values and integer structure) [bytes]; 0 for amg_cg,
+  /// whose hierarchy size hypre does not report.
+  long long factor_bytes = 0;
+  /// Nonzeros of L counted by the symbolic analysis [-]; 0 for amg_cg.
+  double factor_nonzeros = 0.0;
+  /// Fill-reducing ordering the direct backend used ("metis", "amd", ...); empty for amg_cg.
+  std::string ordering;
+
+  /// One line for logs, e.g.
+  /// `cholmod (metis): ok, residual 3.1e-15 after 0 steps; analyse 0.21 s, factorise 1.3 s,
+  ///  solve 0.05 s, factor 812.4 MB`.
+  std::string summary() const;
+};
+
+/// A sparse SPD solver for one sparsity pattern (create one per mesh).
+///
+/// Not thread-safe: call one object from one thread at a time. Objects of the AMG backend
+/// share hypre's process-wide state, so do not run two of them concurrently either; and do not
+/// keep one in static storage (hypre and MPI are finalised at exit).
+class SpdSolver {
+ public:
+  virtual ~SpdSolver() = default;
+  SpdSolver(const SpdSolver&) = delete;
+  SpdSolver& operator=(const SpdSolver&) = delete;
+
+  /// Makes the backend `params.kind` names, or for `automatic` the one its rule picks for
+  /// `n_unknowns` (>= 0, the size of the systems this object will solve; used for nothing
+  /// else). Throws InputError when `params` is invalid or `n_unknowns` < 0.
+  static std::unique_ptr<SpdSolver> create(const SolverParams& params, std::int64_t n_unknowns);
+
+  /// The backend `automatic` picks for `n_unknowns`: cholmod when
+  /// `n_unknowns <= params.direct_max_unknowns`, amg_cg otherwise. Other kinds map to
+  /// themselves.
+  static SolverKind choose_kind(const SolverParams& params, std::int64_t n_unknowns);
+
+  /// Pattern-only step: checks the structure (square, compressed, both triangles present) and
+  /// computes the fill-reducing ordering and symbolic factorisation (cholmod) or nothing more
+  /// (amg_cg). Values are not read. Discards any previous factorisation.
+  virtual Status analyse(const SparseMatrix& A) = 0;
+
+  /// Numeric step for a matrix with the pattern given to analyse(): Cholesky factorisation
+  /// (cholmod) or BoomerAMG setup (amg_cg). `singular` when A is not positive definite (naming
+  /// the column), `invalid_input` for NaN/Inf values or another pattern.
+  virtual Status factorise(const SparseMatrix& A) = 0;
+
+  /// Solves A x = b with the last successful factorisation. `x` is the initial guess of the
+  /// iterative backend when it already has b's size (warm start), otherwise it starts from 0;
+  /// the direct backend ignores its content. On return `x` holds the solution (or the last
+  /// iterate with `not_converged`). `invalid_input` when b or x holds NaN/Inf.
+  virtual Status solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
+
+  /// analyse(A) then factorise(A); the first failure is returned.
+  Status compute(const SparseMatrix& A);
+
+  /// Outcome and timings of the most recent calls.
+  virtual const SolveReport& report() const = 0;
+
+ protected:
+  SpdSolver() = default;
+};
+
+}  // namespace p2f::linalg

@@ -1,0 +1,213 @@
+#include "config/scenario.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+using namespace p2f;
+using namespace p2f::config;
+using p2f::particles::PsdKind;
+
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_scenario(yaml, "case.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  FAIL("expected an InputError for: " << yaml);
+  return {};
+}
+
+/// Every field of two scenarios is equal (the source name aside).
+void check_same(const Scenario& a, const Scenario& b) {
+  CHECK(a.psd.kind == b.psd.kind);
+  CHECK(a.psd.diameter == b.psd.diameter);
+  CHECK(a.psd.fine_mass_ratio == b.psd.fine_mass_ratio);
+  CHECK(a.psd.fine_diameter_min == b.psd.fine_diameter_min);
+  CHECK(a.psd.fine_diameter_max == b.psd.fine_diameter_max);
+  CHECK(a.psd.coarse_diameter_min == b.psd.coarse_diameter_min);
+  CHECK(a.psd.coarse_diameter_max == b.psd.coarse_diameter_max);
+  CHECK(a.psd.sieve_diameters == b.psd.sieve_diameters);
+  CHECK(a.psd.sieve_passing == b.psd.sieve_passing);
+  CHECK(a.cloud.n == b.cloud.n);
+  CHECK(a.cloud.porosity == b.cloud.porosity);
+  CHECK(a.cloud.aspect == b.cloud.aspect);
+  CHECK(a.cloud.seed == b.cloud.seed);
+  CHECK(a.output.directory == b.output.directory);
+  CHECK(a.output.name == b.output.name);
+  CHECK(a.output.write_text == b.output.write_text);
+  CHECK(a.resolved_yaml == b.resolved_yaml);
+}
+
+std::string read_source_file(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE(in.good());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const char* const sieve_case =
+    "psd:\n"
+    "  kind: sieve\n"
+    "  sieve_diameters: [0.5 mm, 1 mm, 2 mm, 4 mm]\n"
+    "  sieve_passing: [0, 0.2, 0.7, 1]\n"
+    "cloud:\n"
+    "  n: 123\n"
+    "  porosity: 0.6666666666666666\n"
+    "  aspect: [1, 2.5, 0.1]\n"
+    "  seed: 18446744073709551615\n"
+    "output:\n"
+    "  directory: \"out dir/with: colon\"\n"
+    "  name: caf\xC3\xA9\n"
+    "  write_text: false\n";
+
+}  // namespace
+
+TEST_CASE("config: an empty scenario takes every default", "[config]") {
+  for (const char* text : {"", "# only a comment\n", "~\n", "{}\n"}) {
+    INFO(text);
+    const Scenario s = parse_scenario(text, "case.yaml");
+    Scenario defaults;
+    defaults.source = "case.yaml";
+    defaults.resolved_yaml = s.resolved_yaml;
+    check_same(s, defaults);
+    CHECK(s.source == "case.yaml");
+  }
+}
+
+TEST_CASE("config: an absent section keeps its defaults while others are read", "[config]") {
+  const Scenario s = parse_scenario("cloud:\n  n: 10\n", "case.yaml");
+  CHECK(s.cloud.n == 10);
+  CHECK(s.cloud.porosity == 0.7);
+  CHECK(s.psd.kind == PsdKind::monodisperse);
+  CHECK(s.output.name == "result");
+}
+
+TEST_CASE("config: quantities are converted to SI", "[config]") {
+  const Scenario s = parse_scenario("psd:\n  diameter: 0.5 mm\n  coarse_diameter_max: 0.4 cm\n",
+                                    "case.yaml");
+  CHECK(s.psd.diameter == 5e-4);
+  CHECK(s.psd.coarse_diameter_max == 4e-3);
+  CHECK(parse_scenario("psd:\n  diameter: 5e-4\n", "case.yaml").psd.diameter == 5e-4);
+  CHECK(parse_scenario("psd:\n  diameter: 500 um\n", "case.yaml").psd.diameter == 5e-4);
+}
+
+TEST_CASE("config: the example config/default.yaml parses", "[config]") {
+  const std::string path = P2F_SOURCE_DIR "/config/default.yaml";
+  const Scenario s = load_scenario(path);
+  CHECK(s.source == path);
+  CHECK(s.psd.kind == PsdKind::bidisperse);
+  CHECK(s.psd.fine_mass_ratio == 0.3);
+  CHECK(s.psd.fine_diameter_min == 0.50e-3);
+  CHECK(s.psd.fine_diameter_max == 0.63e-3);
+  CHECK(s.psd.coarse_diameter_min == 2.80e-3);
+  CHECK(s.psd.coarse_diameter_max == 3.15e-3);
+  CHECK(s.cloud.n == 2000);
+  CHECK(s.cloud.porosity == 0.7);
+  CHECK(s.cloud.seed == 1);
+  CHECK(s.output.directory == "p2f_out");
+  CHECK(s.output.name == "default");
+}
+
+TEST_CASE("config: the resolved YAML parses back to an identical scenario", "[config]") {
+  for (const char* text : {"", sieve_case, "psd:\n  kind: bidisperse\n  fine_mass_ratio: 0.1\n"}) {
+    INFO(text);
+    const Scenario first = parse_scenario(text, "case.yaml");
+    const Scenario second = parse_scenario(first.resolved_yaml, "resolved.yaml");
+    check_same(first, second);
+  }
+  const Scenario example = load_scenario(P2F_SOURCE_DIR "/config/default.yaml");
+  check_same(example, parse_scenario(example.resolved_yaml, "resolved.yaml"));
+}
+
+TEST_CASE("config: the resolved YAML holds every setting in SI numbers", "[config]") {
+  const Scenario s = parse_scenario("psd:\n  diameter: 0.5 mm\n", "case.yaml");
+  CHECK_THAT(s.resolved_yaml, Catch::Contains("  diameter: 0.0005  # [m]\n"));
+  CHECK_THAT(s.resolved_yaml, Catch::Contains("  kind: monodisperse  # monodisperse | bidisperse | sieve\n"));
+  CHECK_THAT(s.resolved_yaml, Catch::Contains("  name: \"result\"\n"));
+  CHECK_THAT(s.resolved_yaml, Catch::Contains("  aspect: [1, 1, 1]\n"));
+  CHECK_THAT(s.resolved_yaml, Catch::StartsWith("# pore2field scenario"));
+}
+
+TEST_CASE("config: resolved_key_paths lists every setting in order", "[config]") {
+  const Scenario s = parse_scenario("", "case.yaml");
+  CHECK(resolved_key_paths(s) ==
+        std::vector<std::string>{"psd.kind", "psd.diameter", "psd.fine_mass_ratio",
+                                 "psd.fine_diameter_min", "psd.fine_diameter_max",
+                                 "psd.coarse_diameter_min", "psd.coarse_diameter_max",
+                                 "psd.sieve_diameters", "psd.sieve_passing", "cloud.n",
+                                 "cloud.porosity", "cloud.aspect", "cloud.seed",
+                                 "output.directory", "output.name", "output.write_text"});
+}
+
+TEST_CASE("config: docs/config.md documents every resolved key", "[config]") {
+  const std::string docs = read_source_file(P2F_SOURCE_DIR "/docs/config.md");
+  const std::vector<std::string> paths = resolved_key_paths(parse_scenario("", "case.yaml"));
+  REQUIRE(paths.size() >= 16);
+  for (const std::string& path : paths) {
+    INFO(path);
+    // A table row of its own: "| `psd.diameter` |".
+    CHECK_THAT(docs, Catch::Contains("| `" + path + "` |"));
+  }
+}
+
+TEST_CASE("config: an unknown top-level key is rejected with a suggestion", "[config]") {
+  CHECK(error_of("psd:\n  kind: sieve\n  sieve_diameters: [1 mm, 2 mm]\n  sieve_passing: [0, 1]\n"
+                 "clod:\n  n: 3\n") ==
+        "case.yaml:5:1: clod (unknown key; did you mean 'cloud'?)");
+  CHECK(error_of("solver: {}\n") ==
+        "case.yaml:1:1: solver (unknown key; expected one of psd, cloud, output)");
+}
+
+TEST_CASE("config: a scenario that is not a mapping is rejected", "[config]") {
+  CHECK(error_of("3\n") ==
+        "case.yaml:1:1: '3' (a scenario must be a mapping of sections: psd, cloud, output)");
+  CHECK(error_of("- psd\n") ==
+        "case.yaml:1:1: '[psd]' (a scenario must be a mapping of sections: psd, cloud, output)");
+  CHECK(error_of("psd: [1]\n") ==
+        "case.yaml:1:6: psd = [1] (must be a mapping: one 'key: value' per line)");
+}
+
+TEST_CASE("config: errors in each section name the file, line, column, key, value and rule",
+          "[config]") {
+  CHECK(error_of("psd:\n  kind: monodisperse\n  diamter: 1 mm\n") ==
+        "case.yaml:3:3: psd.diamter (unknown key; did you mean 'diameter'?)");
+  CHECK(error_of("psd:\n  kind: monodisperse\n  diameter: 3 kg\n") ==
+        "case.yaml:3:13: psd.diameter = 3 kg (expected a length [m], got a mass [kg])");
+  CHECK(error_of("psd:\n  diameter: -1 mm\n") == "case.yaml:2:13: psd.diameter = -1 mm (must be > 0)");
+  CHECK(error_of("cloud:\n  n: 0\n") == "case.yaml:2:6: cloud.n = 0 (must be >= 1)");
+  CHECK(error_of("cloud:\n  porosity: 0.4\n") ==
+        "case.yaml:2:13: cloud.porosity = 0.4 (must be in (0.5, 1))");
+  CHECK(error_of("output:\n  write_text: yes\n") ==
+        "case.yaml:2:15: output.write_text = yes (must be true or false)");
+  CHECK(error_of("psd:\n  kind: [monodisperse\n") ==
+        "case.yaml:3:1: malformed YAML: end of sequence flow not found");
+}
+
+TEST_CASE("config: a missing file is an InputError naming it", "[config]") {
+  CHECK_THROWS_AS(load_scenario("does_not_exist.yaml"), InputError);
+  CHECK_THROWS_WITH(load_scenario("does_not_exist.yaml"),
+                    "cannot read 'does_not_exist.yaml': No such file or directory");
+}
+
+TEST_CASE("config: an empty file uses every default and messages name the file", "[config]") {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("p2f_test_scenario_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string empty = (dir / "empty.yaml").string();
+  const std::string bad = (dir / "bad.yaml").string();
+  std::ofstream(empty).flush();
+  std::ofstream(bad) << "cloud:\n  n: -5\n";
+  const Scenario s = load_scenario(empty);
+  CHECK(s.cloud.n == 2000);
+  CHECK(s.source == empty);
+  CHECK_THROWS_WITH(load_scenario(bad), bad + ":2:6: cloud.n = -5 (must be >= 1)");
+  std::filesystem::remove_all(dir);
+}
