@@ -23,6 +23,9 @@ p2f_require(yaml-cpp_FOUND libyaml-cpp-dev)
 find_package(CLI11 QUIET)
 p2f_require(CLI11_FOUND libcli11-dev)
 
+find_package(nlohmann_json 3 QUIET)
+p2f_require(nlohmann_json_FOUND nlohmann-json3-dev)
+
 find_package(HDF5 QUIET COMPONENTS C)
 p2f_require(HDF5_FOUND libhdf5-dev)
 

@@ -1,28 +1,141 @@
 #include "commands.hpp"
-#include "report.hpp"
+#include "pore_output.hpp"
 
+#include "core/error.hpp"
 #include "core/timer.hpp"
+#include "core/units.hpp"
 #include "io/packing_file.hpp"
+#include "pfv/permeability.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 namespace p2f::app {
 
-int perm(const PermOptions& o, const Context&) {
+namespace {
+
+double quantity_option(const std::string& option, const std::string& text, const units::Dimension& dim) {
+  std::string error;
+  const auto v = units::parse_as(text, dim, error);
+  if (!v) throw input_error({}, option, text, error);
+  return *v;
+}
+
+std::vector<int> parse_axes(const std::string& axis) {
+  if (axis == "x") return {0};
+  if (axis == "y") return {1};
+  if (axis == "z") return {2};
+  if (axis == "all") return {0, 1, 2};
+  throw input_error({}, "--axis", axis, "must be x, y, z or all");
+}
+
+linalg::SolverKind parse_solver(const std::string& s) {
+  if (s == "auto") return linalg::SolverKind::automatic;
+  if (s == "cholmod") return linalg::SolverKind::cholmod;
+  if (s == "amg") return linalg::SolverKind::amg_cg;
+  throw input_error({}, "--solver", s, "must be auto, cholmod or amg");
+}
+
+constexpr const char* axis_name[3] = {"x", "y", "z"};
+
+std::string text_report(const PermOptions& o, const pfv::PermeabilityReport& r, double read_s) {
+  const auto& m = r.measures;
+  std::string out = fmt::format("pore2field perm {}\n", o.packing);
+  auto row = [&out](const std::string& k, const std::string& v) { out += fmt::format("  {:<26} {}\n", k, v); };
+  row("spheres", fmt::format("{} ({} hidden)", m.n_spheres, r.n_hidden_spheres));
+  row("cells / pores / throats", fmt::format("{} / {} / {}", r.n_cells, r.n_pores, r.n_throats));
+  row("porosity", fmt::format("{:.6f}", m.porosity));
+  row("D* = V_void / S_wetted", fmt::format("{:.6g} m", m.d_star));
+  row("d10 / Sauter diameter", fmt::format("{:.6g} m / {:.6g} m", m.d10, m.sauter_diameter));
+  for (const auto& a : r.axes) {
+    out += fmt::format("axis {}:\n", axis_name[a.axis]);
+    row("K", fmt::format("{:.6e} m^2", a.K));
+    row("K*", fmt::format("{:.6g}", a.K_star));
+    row("hydraulic conductivity", fmt::format("{:.6e} m/s", a.hydraulic_conductivity));
+    row("Q_in / Q_out", fmt::format("{:.6e} / {:.6e} m^3/s", a.inflow, a.outflow));
+    row("mass balance", fmt::format("{:.2e}", a.mass_balance));
+    row("solver", a.flow.solver.summary());
+    if (a.flow.n_isolated_cells > 0)
+      row("isolated cells", fmt::format("{} ({:.3e} m^3 of void, no flux)", a.flow.n_isolated_cells,
+                                        a.flow.isolated_void_volume));
+  }
+  out += "estimates:                    K [m^2]        K*        PFV/estimate\n";
+  const double K_pfv = r.axes.front().K;
+  for (const auto& e : r.estimates)
+    out += fmt::format("  {:<26} {:.6e}   {:.6g}   {:.4g}\n", e.name, e.K, e.K_star, e.K > 0 ? K_pfv / e.K : 0.0);
+  out += fmt::format("  {:<26} {}\n", "geometry", r.geometry_summary);
+  std::string times = fmt::format("read {:.3f} s", read_s);
+  for (const auto& [name, s] : r.times.phases()) times += fmt::format(", {} {:.3f} s", name, s);
+  row("times", times);
+  row("peak memory", fmt::format("{:.1f} MB", static_cast<double>(peak_memory_bytes()) / 1e6));
+  return out;
+}
+
+nlohmann::json json_report(const PermOptions& o, const pfv::PermeabilityReport& r, double read_s) {
+  const auto& m = r.measures;
+  nlohmann::json j;
+  j["file"] = o.packing;
+  j["n_spheres"] = m.n_spheres;
+  j["n_hidden_spheres"] = r.n_hidden_spheres;
+  j["n_cells"] = r.n_cells;
+  j["n_pores"] = r.n_pores;
+  j["n_throats"] = r.n_throats;
+  j["porosity"] = m.porosity;
+  j["d_star"] = m.d_star;
+  j["d10"] = m.d10;
+  j["sauter_diameter"] = m.sauter_diameter;
+  for (const auto& a : r.axes) {
+    nlohmann::json x;
+    x["axis"] = axis_name[a.axis];
+    x["K"] = a.K;
+    x["K_star"] = a.K_star;
+    x["hydraulic_conductivity"] = a.hydraulic_conductivity;
+    x["Q_in"] = a.inflow;
+    x["Q_out"] = a.outflow;
+    x["mass_balance"] = a.mass_balance;
+    x["solver"] = std::string(linalg::to_string(a.flow.solver.used));
+    x["iterations"] = a.flow.solver.iterations;
+    x["relative_residual"] = a.flow.solver.relative_residual;
+    x["isolated_cells"] = a.flow.n_isolated_cells;
+    j["axes"].push_back(x);
+  }
+  for (const auto& e : r.estimates) j["estimates"][e.name] = {{"K", e.K}, {"K_star", e.K_star}};
+  j["times"]["read"] = read_s;
+  for (const auto& [name, s] : r.times.phases()) j["times"][name] = s;
+  j["peak_memory_bytes"] = peak_memory_bytes();
+  return j;
+}
+
+}  // namespace
+
+int perm(const PermOptions& o, const Context& ctx) {
+  pfv::FlowParams flow;
+  flow.viscosity = quantity_option("--viscosity", o.viscosity, units::viscosity);
+  pfv::PermeameterParams permeameter;
+  permeameter.axes = parse_axes(o.axis);
+  permeameter.pressure_drop = quantity_option("--dp", o.pressure_drop, units::pressure);
+  linalg::SolverParams solver;
+  solver.kind = parse_solver(o.solver);
+  solver.relative_tolerance = o.tolerance;
+  solver.validate();
+
   Stopwatch clock;
   const particles::Packing packing = io::read_packing_any(o.packing);
   const double read_s = clock.seconds();
-  if (o.json) {
-    fmt::print("{{\"file\": \"{}\", \"n\": {}, \"porosity\": {:.17g}, \"read_s\": {:.6f}, "
-               "\"permeability\": null}}\n",
-               o.packing, packing.spheres.n(), particles::porosity(packing), read_s);
-  } else {
-    fmt::print("pore2field perm {}\n{}  {:<24} {:.3f} s\n", o.packing, packing_summary(packing), "read",
-               read_s);
+  spdlog::debug("perm: read {} spheres in {:.3f} s", packing.spheres.n(), read_s);
+  const pfv::PermeabilityReport r = pfv::measure_permeability(packing, flow, permeameter, solver);
+  for (const auto& a : r.axes) {
+    if (a.flow.n_isolated_cells > 0)
+      spdlog::warn("perm: axis {}: {} cells ({:.3e} m^3 of void) have no path to an imposed pressure and "
+                   "carry no flux", axis_name[a.axis], a.flow.n_isolated_cells, a.flow.isolated_void_volume);
+    if (a.mass_balance > 1e-8)
+      spdlog::warn("perm: axis {}: mass balance {:.2e}; tighten --tolerance", axis_name[a.axis], a.mass_balance);
   }
-  spdlog::error("perm: the PFV permeability solver is not part of this build yet");
-  return 1;
+  if (!o.output.empty()) write_permeability_output(o.output, packing, r, ctx);
+  if (o.json) fmt::print("{}\n", json_report(o, r, read_s).dump(2));
+  else fmt::print("{}", text_report(o, r, read_s));
+  return 0;
 }
 
 }  // namespace p2f::app

@@ -28,7 +28,13 @@ struct PackOptions {
 int pack(const PackOptions& o, const Context& ctx);
 
 struct PermOptions {
-  std::string packing;  ///< HDF5 or `x y z r` text.
+  std::string packing;                 ///< HDF5 or `x y z r` text.
+  std::string axis = "z";              ///< x, y, z or all.
+  std::string viscosity = "1e-3 Pa*s"; ///< Quantity with units.
+  std::string pressure_drop = "1 Pa";  ///< Quantity with units.
+  std::string solver = "auto";         ///< auto, cholmod or amg.
+  double tolerance = 1e-12;            ///< Relative residual of the iterative solver.
+  std::string output;                  ///< Results file (.h5) with pressures and fluxes.
   bool json = false;
 };
 int perm(const PermOptions& o, const Context& ctx);

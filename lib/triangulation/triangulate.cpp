@@ -13,6 +13,7 @@
 #include <CGAL/version.h>
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -70,9 +71,8 @@ std::vector<std::pair<WeightedPoint, VertexRef>> wall_spheres(const Box& box, Re
 
 std::string cgal_version() { return CGAL_VERSION_STR; }
 
-PoreMesh triangulate(const particles::Packing& packing, const TriangulationParams& params) {
-  params.validate();
-  check_input(packing);
+static std::vector<std::pair<WeightedPoint, VertexRef>> weighted_points(const particles::Packing& packing,
+                                                                 const TriangulationParams& params) {
   const auto& s = packing.spheres;
   std::vector<std::pair<WeightedPoint, VertexRef>> points = wall_spheres(packing.box, params.wall_sphere_factor);
   points.reserve(s.n() + n_walls);
@@ -81,6 +81,24 @@ PoreMesh triangulate(const particles::Packing& packing, const TriangulationParam
     points.emplace_back(WeightedPoint(BarePoint(p.x(), p.y(), p.z()), s.radius[i] * s.radius[i]),
                         static_cast<VertexRef>(i));
   }
+  return points;
+}
+
+double bare_insertion_seconds(const particles::Packing& packing, const TriangulationParams& params) {
+  params.validate();
+  check_input(packing);
+  auto points = weighted_points(packing, params);
+  const auto start = std::chrono::steady_clock::now();
+  Regular rt;
+  rt.insert(points.begin(), points.end());
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+PoreMesh triangulate(const particles::Packing& packing, const TriangulationParams& params) {
+  params.validate();
+  check_input(packing);
+  const auto& s = packing.spheres;
+  auto points = weighted_points(packing, params);
   Regular rt;
   rt.insert(points.begin(), points.end());  // spatially sorted range insertion
 

@@ -14,6 +14,10 @@ namespace p2f::triangulation {
 /// a non-finite coordinate or radius (naming the sphere).
 PoreMesh triangulate(const particles::Packing& packing, const TriangulationParams& params = {});
 
+/// Benchmark floor: seconds CGAL needs to insert the same weighted points (spheres and wall
+/// spheres, range insertion with spatial sorting) and nothing else.
+double bare_insertion_seconds(const particles::Packing& packing, const TriangulationParams& params = {});
+
 /// CGAL's version string.
 std::string cgal_version();
 

@@ -1,0 +1,61 @@
+#include "pore_output.hpp"
+
+#include "core/provenance.hpp"
+#include "io/results_file.hpp"
+
+namespace p2f::app {
+
+io::PoreFrame pore_frame(const particles::Packing& packing, const pfv::PermeabilityReport& r) {
+  using namespace triangulation;
+  io::PoreFrame f;
+  const auto& s = packing.spheres;
+  f.points = s.position;
+  for (std::size_t k = 0; k < r.mesh.n_cells(); ++k) {
+    const auto& v = r.mesh.cell_vertices[k];
+    Vec3 centroid = Vec3::Zero();
+    int n_spheres = 0;
+    for (VertexRef x : v)
+      if (!is_wall(x)) {
+        centroid += s.position[static_cast<std::size_t>(x)];
+        ++n_spheres;
+      }
+    centroid /= n_spheres;
+    std::array<std::int64_t, 4> cell{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (!is_wall(v[i])) {
+        cell[i] = v[i];
+        continue;
+      }
+      const int w = wall_of(v[i]);
+      Vec3 p = centroid;
+      p[wall_axis(w)] = wall_is_max(w) ? packing.box.hi[wall_axis(w)] : packing.box.lo[wall_axis(w)];
+      cell[i] = static_cast<std::int64_t>(f.points.size());
+      f.points.push_back(p);
+    }
+    f.cells.push_back(cell);
+  }
+  static constexpr const char* axis_name[3] = {"x", "y", "z"};
+  for (const auto& a : r.axes)
+    f.cell_fields.push_back({std::string("pressure_") + axis_name[a.axis], "Pa", a.flow.cell_pressure, {}});
+  f.cell_fields.push_back({"void_volume", "m^3", r.geometry.void_volume, {}});
+  std::vector<double> walls(r.mesh.n_cells()), isolated(r.mesh.n_cells(), 0.0);
+  for (std::size_t k = 0; k < r.mesh.n_cells(); ++k) {
+    walls[k] = r.mesh.n_wall_vertices(static_cast<CellIndex>(k));
+    for (const auto& a : r.axes) isolated[k] = std::max(isolated[k], static_cast<double>(a.flow.isolated[k]));
+  }
+  f.cell_fields.push_back({"n_wall_vertices", "1", walls, {}});
+  f.cell_fields.push_back({"isolated", "1", isolated, {}});
+  return f;
+}
+
+void write_permeability_output(const std::string& path, const particles::Packing& packing,
+                               const pfv::PermeabilityReport& r, const Context& ctx) {
+  io::FileMetadata meta;
+  meta.provenance = Provenance::current(ctx.argc, ctx.argv);
+  io::ResultsWriter w(path, meta);
+  const io::PoreFrame frame = pore_frame(packing, r);
+  w.write_frame(0.0, 0, packing.spheres, {}, &frame);
+  w.finish();
+}
+
+}  // namespace p2f::app

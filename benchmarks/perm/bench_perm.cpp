@@ -1,0 +1,79 @@
+/// \file Permeability benchmark: one packing per process (so that the peak memory is the
+/// case's own), every phase timed, the floors measured beside it, one CSV row on stdout.
+///
+///   bench_perm <kind: mono|bi> <n> [seed] [solver: auto|cholmod|amg] [packing.txt to write]
+///
+/// The packings are dense random ones made by overlap relaxation (dense_packing.hpp); the
+/// bi-disperse kind has the paper's size ratio (0.50-0.63 mm and 2.80-3.15 mm, M = 0.3).
+
+#include "dense_packing.hpp"
+
+#include "core/timer.hpp"
+#include "io/packing_file.hpp"
+#include "pfv/permeability.hpp"
+#include "triangulation/triangulate.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <string>
+
+using namespace p2f;
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    fmt::print(stderr, "usage: bench_perm mono|bi N [seed] [auto|cholmod|amg] [packing.txt]\n");
+    return 2;
+  }
+  const std::string kind = argv[1];
+  const long n = std::atol(argv[2]);
+  const unsigned long seed = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : 1;
+  const std::string solver_name = argc > 4 ? argv[4] : "auto";
+
+  particles::PsdParams psd;
+  bench::DensePackingParams dp;
+  dp.n = n;
+  dp.seed = seed;
+  if (kind == "bi") {
+    psd.kind = particles::PsdKind::bidisperse;
+    psd.fine_mass_ratio = 0.3;
+    dp.target_porosity = 0.30;
+  } else {
+    psd.kind = particles::PsdKind::monodisperse;
+    dp.target_porosity = 0.38;
+  }
+  Stopwatch clock;
+  const bench::DensePacking dense = bench::make_dense_packing(psd, dp);
+  const double generate_s = clock.seconds();
+  if (argc > 5) io::write_packing_text(argv[5], dense.packing);
+
+  linalg::SolverParams solver;
+  solver.kind = solver_name == "cholmod" ? linalg::SolverKind::cholmod
+                : solver_name == "amg"   ? linalg::SolverKind::amg_cg
+                                         : linalg::SolverKind::automatic;
+  solver.relative_tolerance = 1e-12;
+  pfv::PermeameterParams perm;
+  perm.axes = {2};
+  clock.restart();
+  const pfv::PermeabilityReport r = pfv::measure_permeability(dense.packing, pfv::FlowParams{}, perm, solver);
+  const double total_s = clock.seconds();
+  const double bare_cgal_s = triangulation::bare_insertion_seconds(dense.packing);
+  const auto& a = r.axes.front();
+  const auto& e = r.estimates;  // Schlichter, Terzaghi-Peck, Kozeny-Carman, van der Hoef
+  const auto& t = r.times;
+  if (argc > 6 || std::getenv("P2F_BENCH_HEADER"))
+    fmt::print("kind,n,seed,porosity,worst_overlap,n_hidden,n_cells,n_pores,solver,generate_s,"
+               "triangulate_s,bare_cgal_s,geometry_s,assemble_s,analyse_s,factorise_s,solve_s,"
+               "fluxes_s,perm_total_s,floor_s,peak_rss_mb,K,K_star,mass_balance,iterations,"
+               "K_over_KC,K_over_vdH,K_over_Schlichter,K_over_TP\n");
+  const double floor_s = bare_cgal_s + t.get("analyse") + t.get("factorise") + t.get("solve");
+  fmt::print("{},{},{},{:.6f},{:.3e},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},"
+             "{:.3f},{:.3f},{:.3f},{:.1f},{:.6e},{:.6g},{:.2e},{},{:.4f},{:.4f},{:.4f},{:.4f}\n",
+             kind, n, seed, r.measures.porosity, dense.worst_overlap, r.n_hidden_spheres, r.n_cells,
+             r.n_pores, linalg::to_string(a.flow.solver.used), generate_s, t.get("triangulate"), bare_cgal_s,
+             t.get("geometry"), t.get("assemble"), t.get("analyse"), t.get("factorise"), t.get("solve"),
+             t.get("fluxes"), total_s, floor_s, static_cast<double>(peak_memory_bytes()) / 1e6, a.K,
+             a.K_star, a.mass_balance, a.flow.solver.iterations, a.K / e[2].K, a.K / e[3].K, a.K / e[0].K,
+             a.K / e[1].K);
+  return 0;
+}
