@@ -3,6 +3,11 @@
 # "<name>/header.hpp" from lib/.
 
 set(P2F_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+# GCC 12 reports -Wrestrict false positives inside libstdc++'s std::string at -O3
+# (GCC bug 105329); they are not in our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND P2F_WARNINGS -Wno-restrict)
+endif()
 
 function(p2f_apply_common target)
   target_compile_options(${target} PRIVATE ${P2F_WARNINGS})

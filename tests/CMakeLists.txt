@@ -16,7 +16,7 @@ function(p2f_add_test_suite name)
   target_link_libraries(p2f_test_${name} PRIVATE p2f_catch_main ${T_DEPS})
   target_compile_definitions(p2f_test_${name} PRIVATE ${P2F_SOURCE_DIR_DEFINE})
   p2f_apply_common(p2f_test_${name})
-  catch_discover_tests(p2f_test_${name} TEST_PREFIX "${name}: " EXTRA_ARGS --order lex
+  catch_discover_tests(p2f_test_${name} EXTRA_ARGS --order lex
                        PROPERTIES TIMEOUT 600)
 endfunction()
 

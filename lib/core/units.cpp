@@ -4,7 +4,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <numbers>
 #include <system_error>
 
@@ -121,9 +120,17 @@ struct Prefix {
 };
 
 constexpr Prefix kPrefixes[] = {
-    {"G", 9},  {"M", 6},  {"k", 3},  {"h", 2},  {"c", -2},   {"m", -3},
-    {"u", -6}, {"\xC2\xB5", -6} /* U+00B5 micro sign */, {"\xCE\xBC", -6} /* U+03BC mu */,
-    {"n", -9}, {"p", -12},
+    {"G", 9},
+    {"M", 6},
+    {"k", 3},
+    {"h", 2},
+    {"c", -2},
+    {"m", -3},
+    {"u", -6},
+    {"\xC2\xB5", -6} /* U+00B5 micro sign */,
+    {"\xCE\xBC", -6} /* U+03BC mu */,
+    {"n", -9},
+    {"p", -12},
 };
 
 const UnitSymbol* find_unit(std::string_view symbol) {
@@ -204,7 +211,9 @@ NumberToken scan_number(std::string_view text) {
     if (j > digits_at) {
       const char* first = text.data() + (text[sign_at] == '+' ? digits_at : sign_at);
       const auto r = std::from_chars(first, text.data() + j, t.exponent);
-      t.exponent_overflow = r.ec != std::errc{} || std::llabs(t.exponent) > 100000;
+      constexpr long long max_exponent = 100000;  // far beyond any double, and no overflow
+      t.exponent_overflow =
+          r.ec != std::errc{} || t.exponent > max_exponent || t.exponent < -max_exponent;
       i = j;
     }
   }
@@ -264,7 +273,7 @@ ParseResult QuantityParser::parse() {
   pos_ = number.length;
   skip_spaces();
   if (!at_end() && !parse_unit_expression()) return {std::nullopt, error_};
-  if (*plain == 0.0) return {Quantity{0.0, dimension_}, {}};
+  if (*plain == 0.0) return {Quantity{*plain, dimension_}, {}};  // keeps the sign of -0
 
   const auto decimal = to_double(number.mantissa, number.exponent + exp10_);
   const double value = decimal ? *decimal * mantissa_ : 0.0;
@@ -277,8 +286,8 @@ ParseResult QuantityParser::parse() {
 
 bool QuantityParser::parse_unit_expression() {
   if (text_[pos_] == '*' || text_[pos_] == '/') {
-    return fail(fmt::format("a unit must come before '{}' (write '5 1/s', not '5/s')",
-                            text_[pos_]));
+    return fail(
+        fmt::format("a unit must come before '{}' (write '5 1/s', not '5/s')", text_[pos_]));
   }
   if (!parse_factor(true, 1)) return false;
   for (;;) {
@@ -317,8 +326,8 @@ bool QuantityParser::parse_factor(bool first, int sign) {
     }
   }
   const std::string_view symbol = text_.substr(begin, pos_ - begin);
-  if (symbol.empty()) return fail(fmt::format("unexpected '{}' where a unit was expected",
-                                              text_[pos_]));
+  if (symbol.empty())
+    return fail(fmt::format("unexpected '{}' where a unit was expected", text_[pos_]));
   Scale scale;
   const auto unit = lookup(symbol, scale);
   if (!unit) return fail(fmt::format("unknown unit {}", quoted(symbol)));
@@ -344,7 +353,7 @@ bool QuantityParser::parse_exponent(int& exponent) {
   if (end == digits) return fail("missing integer exponent after '^'");
   const char* first = text_.data() + pos_ + (text_[pos_] == '+' ? 1 : 0);
   const auto r = std::from_chars(first, text_.data() + end, exponent);
-  if (r.ec != std::errc{} || std::abs(exponent) > max_exponent) {
+  if (r.ec != std::errc{} || exponent > max_exponent || exponent < -max_exponent) {
     return fail(fmt::format("exponent out of range (at most {} in magnitude)", max_exponent));
   }
   if (exponent == 0) return fail("exponent 0 is not allowed");
@@ -409,8 +418,8 @@ std::optional<double> parse_number(std::string_view text, std::string& error) {
     error = fmt::format("expected a plain number (no unit) in {}", quoted(t));
     return std::nullopt;
   }
-  const auto value = number.exponent_overflow ? std::nullopt
-                                              : to_double(number.mantissa, number.exponent);
+  const auto value =
+      number.exponent_overflow ? std::nullopt : to_double(number.mantissa, number.exponent);
   if (!value) error = fmt::format("number out of range in {}", quoted(t));
   return value;
 }

@@ -29,9 +29,9 @@ constexpr bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
 }
 
-int clamp_column(std::size_t zero_based) {
-  return zero_based >= static_cast<std::size_t>(INT_MAX) ? INT_MAX
-                                                         : static_cast<int>(zero_based) + 1;
+/// 1-based column of the 0-based byte position `pos` (saturating for absurdly long lines).
+int column_of(std::size_t pos) {
+  return pos >= static_cast<std::size_t>(INT_MAX) ? INT_MAX : static_cast<int>(pos) + 1;
 }
 
 /// `text` for a message: at most 60 bytes, control characters as \xNN (a NUL would end
@@ -49,33 +49,38 @@ std::string shown(std::string_view text) {
   return cut ? out + "..." : out;
 }
 
-/// A word of a line and its 1-based column.
+/// A word of a line and its 0-based byte position in the line.
 struct Token {
   std::string_view text;
-  int column = 0;
+  std::size_t pos = 0;
 };
 
 /// The first words of a line (a word starting with '#' ends the line).
 struct Tokens {
   std::array<Token, 7> items{};
   std::size_t count = 0;
-  int end_column = 1;  ///< Column just after the last word read (where a missing one would be).
+  std::size_t end = 0;  ///< Position just after the last word read (where a missing one would be).
 };
 
-/// Splits `line` (which starts at 0-based column `offset`) into at most `max` words.
-Tokens tokenize(std::string_view line, std::size_t offset, std::size_t max) {
+/// Splits `line` from position `from` on into at most `max` words.
+Tokens tokenize(std::string_view line, std::size_t from, std::size_t max) {
   Tokens t;
-  t.end_column = clamp_column(offset);
-  std::size_t i = 0;
+  t.end = from;
+  std::size_t i = from;
   while (t.count < max) {
     while (i < line.size() && is_blank(line[i])) ++i;
     if (i == line.size() || line[i] == '#') break;
     const std::size_t start = i;
     while (i < line.size() && !is_blank(line[i])) ++i;
-    t.items[t.count++] = {line.substr(start, i - start), clamp_column(offset + start)};
-    t.end_column = clamp_column(offset + i);
+    t.items[t.count++] = {line.substr(start, i - start), start};
+    t.end = i;
   }
   return t;
+}
+
+/// The text from the first word to the end of the last one.
+std::string_view span_of(std::string_view line, const Tokens& t) {
+  return t.count == 0 ? std::string_view{} : line.substr(t.items[0].pos, t.end - t.items[0].pos);
 }
 
 /// Parses the text of one packing file, line by line.
@@ -87,9 +92,9 @@ class TextParser {
   particles::Packing finish();
 
  private:
-  SourceLocation at(int column) const { return {name_, line_, column}; }
+  SourceLocation at(std::size_t pos) const { return {name_, line_, column_of(pos)}; }
   double number(const Token& token, std::string_view key) const;
-  void box_line(std::string_view rest, std::size_t offset);
+  void box_line(std::string_view line, std::size_t word);
   void sphere_line(std::string_view line);
 
   const std::string& name_;
@@ -105,27 +110,23 @@ double TextParser::number(const Token& token, std::string_view key) const {
   double value = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (ec == std::errc::result_out_of_range)
-    throw input_error(at(token.column), key, shown(token.text), "out of the range of a double");
+    throw input_error(at(token.pos), key, shown(token.text), "out of the range of a double");
   if (ec != std::errc{} || end != s.data() + s.size())
-    throw input_error(at(token.column), key, shown(token.text), "must be a number");
+    throw input_error(at(token.pos), key, shown(token.text), "must be a number");
   if (!std::isfinite(value))
-    throw input_error(at(token.column), key, shown(token.text), "must be finite");
+    throw input_error(at(token.pos), key, shown(token.text), "must be finite");
   return value;
 }
 
-void TextParser::box_line(std::string_view rest, std::size_t offset) {
+void TextParser::box_line(std::string_view line, std::size_t word) {
   static constexpr std::array<const char*, 6> keys{"box.xmin", "box.ymin", "box.zmin",
                                                    "box.xmax", "box.ymax", "box.zmax"};
-  const Tokens t = tokenize(rest, offset, 7);
-  const std::string_view numbers =
-      t.count == 0 ? std::string_view{}
-                   : rest.substr(static_cast<std::size_t>(t.items[0].column - 1) - offset,
-                                 static_cast<std::size_t>(t.end_column - t.items[0].column));
+  const Tokens t = tokenize(line, word + 3, 7);
   if (box_)
-    throw input_error(at(clamp_column(offset - 3)), "box", shown(numbers),
+    throw input_error(at(word), "box", shown(span_of(line, t)),
                       fmt::format("given twice; first on line {}", box_line_));
   if (t.count != 6)
-    throw input_error(at(t.count > 6 ? t.items[6].column : t.end_column), "box", shown(numbers),
+    throw input_error(at(t.count > 6 ? t.items[6].pos : t.end), "box", shown(span_of(line, t)),
                       fmt::format("a box line needs exactly 6 numbers xmin ymin zmin xmax ymax "
                                   "zmax, found {}", t.count > 6 ? "more" : std::to_string(t.count)));
   std::array<double, 6> v{};
@@ -133,10 +134,10 @@ void TextParser::box_line(std::string_view rest, std::size_t offset) {
   for (std::size_t d = 0; d < 3; ++d) {
     const Token& hi = t.items[d + 3];
     if (!(v[d] < v[d + 3]))
-      throw input_error(at(hi.column), keys[d + 3], shown(hi.text),
+      throw input_error(at(hi.pos), keys[d + 3], shown(hi.text),
                         fmt::format("must be > {} = {}", keys[d], shown(t.items[d].text)));
     if (!std::isfinite(v[d + 3] - v[d]))
-      throw input_error(at(hi.column), keys[d + 3], shown(hi.text),
+      throw input_error(at(hi.pos), keys[d + 3], shown(hi.text),
                         fmt::format("{} - {} must be finite", keys[d + 3], keys[d]));
   }
   box_ = Box{Vec3(v[0], v[1], v[2]), Vec3(v[3], v[4], v[5])};
@@ -146,15 +147,12 @@ void TextParser::box_line(std::string_view rest, std::size_t offset) {
 void TextParser::sphere_line(std::string_view line) {
   static constexpr std::array<const char*, 4> keys{"x", "y", "z", "r"};
   const Tokens t = tokenize(line, 0, 4);
-  if (t.count < 4) {
-    const std::size_t first = static_cast<std::size_t>(t.items[0].column - 1);
-    throw input_error(at(t.end_column), "",
-                      shown(line.substr(first, static_cast<std::size_t>(t.end_column) - 1 - first)),
+  if (t.count < 4)
+    throw input_error(at(t.end), "", shown(span_of(line, t)),
                       fmt::format("a sphere line needs 4 columns x y z r, found {}", t.count));
-  }
   std::array<double, 4> v{};
   for (std::size_t k = 0; k < 4; ++k) v[k] = number(t.items[k], keys[k]);
-  if (!(v[3] > 0)) throw input_error(at(t.items[3].column), "r", shown(t.items[3].text), "must be > 0");
+  if (!(v[3] > 0)) throw input_error(at(t.items[3].pos), "r", shown(t.items[3].text), "must be > 0");
   packing_.spheres.add(Vec3(v[0], v[1], v[2]), v[3]);
 }
 
@@ -166,9 +164,8 @@ void TextParser::parse_line(std::string_view line, int number) {
   if (line[i] != '#') return sphere_line(line);
   ++i;
   while (i < line.size() && is_blank(line[i])) ++i;
-  const std::string_view word = line.substr(i, 3);
-  if (word == "box" && (i + 3 == line.size() || is_blank(line[i + 3])))
-    box_line(line.substr(i + 3), i + 3);
+  if (line.substr(i, 3) == "box" && (i + 3 == line.size() || is_blank(line[i + 3])))
+    box_line(line, i);
 }
 
 particles::Packing TextParser::finish() {

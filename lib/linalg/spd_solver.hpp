@@ -103,6 +103,10 @@ struct SolveReport {
   long long factor_bytes = 0;
   /// Nonzeros of L counted by the symbolic analysis [-]; 0 for amg_cg.
   double factor_nonzeros = 0.0;
+  /// Direct backend: CHOLMOD's estimate (min_i L_ii / max_i L_ii)^2 of the reciprocal
+  /// condition number [-]. The pivots L_ii^2 lie in [lambda_min, lambda_max], so this is an
+  /// upper bound of 1 / cond_2(A): a tiny value proves ill-conditioning. 0 for amg_cg.
+  double reciprocal_condition = 0.0;
   /// Fill-reducing ordering the direct backend used ("metis", "amd", ...); empty for amg_cg.
   std::string ordering;
 
@@ -146,7 +150,8 @@ class SpdSolver {
   /// Solves A x = b with the last successful factorisation. `x` is the initial guess of the
   /// iterative backend when it already has b's size (warm start), otherwise it starts from 0;
   /// the direct backend ignores its content. On return `x` holds the solution (or the last
-  /// iterate with `not_converged`). `invalid_input` when b or x holds NaN/Inf.
+  /// iterate with `not_converged`). `invalid_input` when b, or an initial guess the backend
+  /// uses, holds NaN/Inf.
   virtual Status solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
 
   /// analyse(A) then factorise(A); the first failure is returned.

@@ -67,8 +67,7 @@ void validate_sieve_passing(const std::vector<Real>& p) {
     }
   }
   if (!p.empty() && p.back() != 1.0) {
-    throw input_error({}, item_key("psd.sieve_passing", p.size() - 1),
-                      fmt::format("{}", p.back()),
+    throw input_error({}, item_key("psd.sieve_passing", p.size() - 1), fmt::format("{}", p.back()),
                       "the last value must be 1: every grain passes the largest sieve");
   }
 }
@@ -84,9 +83,9 @@ void validate_sieve_curve(const PsdParams& psd) {
                           : "must have at least 2 values (or none)");
   }
   if (p.size() != d.size()) {
-    throw input_error({}, "psd.sieve_passing", list_text(p),
-                      fmt::format("must have as many values as psd.sieve_diameters ({})",
-                                  d.size()));
+    throw input_error(
+        {}, "psd.sieve_passing", list_text(p),
+        fmt::format("must have as many values as psd.sieve_diameters ({})", d.size()));
   }
   validate_sieve_diameters(d);
   validate_sieve_passing(p);

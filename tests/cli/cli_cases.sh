@@ -98,15 +98,33 @@ case "$case_name" in
     small_case
     run_p2f 0 pack small.yaml -o p.h5
     run_p2f 0 info p.h5
-    contains "packing"; contains "300"; contains "command_line" ;;
+    contains "packing"; contains "300"; contains "command:"; contains "pack small.yaml -o p.h5" ;;
   info_rejects_text_file)
     printf '0 0 0 1\n' > s.txt
     run_p2f 2 info s.txt
     contains "s.txt" ;;
   perm_reads_text_packing)
-    printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n3 3 3 0.5 extra columns\n' > s.txt
-    run_p2f 1 perm s.txt
-    contains "spheres"; contains "2" ;;
+    printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n3 3 3 0.5 extra columns\n1 3 2 0.6\n' > s.txt
+    run_p2f 0 perm s.txt --axis all --dp "10 kPa" --viscosity "1 mPa*s"
+    contains "spheres"; contains "axis x:"; contains "axis z:"; contains "mass balance"
+    contains "Kozeny-Carman"; contains "peak memory" ;;
+  perm_json_and_output)
+    small_case
+    run_p2f 0 pack small.yaml -o p.h5
+    run_p2f 0 perm p.h5 --json -o perm.h5
+    /usr/bin/python3 -c "import json,sys; d=json.loads(sys.argv[1]); assert d['axes'][0]['K'] > 0, d; assert d['axes'][0]['mass_balance'] < 1e-10, d" "$out" \
+      || fail "perm --json output is not the expected JSON: $out"
+    [ -s perm.h5 ] && [ -s perm.xdmf ] || fail "perm -o did not write perm.h5 and perm.xdmf"
+    run_p2f 0 info perm.h5
+    contains "pressure_z" ;;
+  perm_rejects_bad_options)
+    printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n' > s.txt
+    run_p2f 2 perm s.txt --viscosity "3 kg"
+    contains "--viscosity"; contains "3 kg"
+    run_p2f 2 perm s.txt --axis w
+    contains "--axis"
+    run_p2f 2 perm s.txt --solver lu
+    contains "--solver" ;;
   perm_rejects_malformed_text)
     printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n3 3 x 0.5\n' > s.txt
     run_p2f 2 perm s.txt

@@ -28,30 +28,33 @@ std::string printable(std::string_view s) {
   return out;
 }
 
+/// Length of the UTF-8 sequence that byte `lead` starts; 0 when it cannot start one.
+std::size_t sequence_length(unsigned char lead) {
+  if (lead < 0x80) return 1;
+  if ((lead & 0xE0) == 0xC0) return 2;
+  if ((lead & 0xF0) == 0xE0) return 3;
+  if ((lead & 0xF8) == 0xF0) return 4;
+  return 0;
+}
+
 /// Valid UTF-8 without control characters (what a string setting may hold: it ends up in file
 /// names, in HDF5 attributes and in the resolved YAML, which must read back byte for byte).
 bool is_printable_utf8(std::string_view s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c < 0x20 || c == 0x7f) return false;
-    std::size_t n = 0;
-    std::uint32_t cp = 0;
-    if (c < 0x80) { ++i; continue; }
-    if ((c & 0xE0) == 0xC0) { n = 1; cp = c & 0x1Fu; }
-    else if ((c & 0xF0) == 0xE0) { n = 2; cp = c & 0x0Fu; }
-    else if ((c & 0xF8) == 0xF0) { n = 3; cp = c & 0x07u; }
-    else return false;
-    if (i + n >= s.size()) return false;  // truncated sequence
-    for (std::size_t k = 1; k <= n; ++k) {
-      const auto d = static_cast<unsigned char>(s[i + k]);
-      if ((d & 0xC0) != 0x80) return false;
-      cp = (cp << 6) | (d & 0x3Fu);
+  constexpr std::uint32_t shortest[] = {0, 0, 0x80, 0x800, 0x10000};  // by length: no overlong
+  for (std::size_t i = 0; i < s.size();) {
+    const auto lead = static_cast<unsigned char>(s[i]);
+    const std::size_t n = sequence_length(lead);
+    if (n == 0 || i + n > s.size()) return false;
+    std::uint32_t cp = n == 1 ? lead : lead & (0x7Fu >> n);
+    for (std::size_t k = 1; k < n; ++k) {
+      const auto next = static_cast<unsigned char>(s[i + k]);
+      if ((next & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (next & 0x3Fu);
     }
-    const std::uint32_t min_cp[] = {0, 0x80, 0x800, 0x10000};
-    if (cp < min_cp[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
-    if (cp >= 0x80 && cp < 0xA0) return false;  // C1 control characters
-    i += n + 1;
+    const bool control = cp < 0x20 || (cp >= 0x7F && cp < 0xA0);  // C0, DEL, C1
+    const bool surrogate = cp >= 0xD800 && cp <= 0xDFFF;
+    if (cp < shortest[n] || cp > 0x10FFFF || surrogate || control) return false;
+    i += n;
   }
   return true;
 }
@@ -62,14 +65,18 @@ bool is_quoted(const YAML::Node& node) { return node.Tag() == "!"; }
 /// "missing value; expected a number" or "expected a number, got a list".
 std::string wrong_kind(std::string_view expected, const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return fmt::format("missing value; {}", expected);
-  return fmt::format("{}, got {}", expected, node.IsSequence() ? "a list" : node.IsMap() ? "a mapping" : "a scalar");
+  return fmt::format("{}, got {}", expected,
+                     node.IsSequence() ? "a list"
+                     : node.IsMap()    ? "a mapping"
+                                       : "a scalar");
 }
 
 /// ".inf", "-Infinity", "nan", "NaN mm": spellings of a non-finite number.
 bool spells_non_finite(std::string_view text) {
   std::string word(text.substr(0, text.find(' ')));
-  std::transform(word.begin(), word.end(), word.begin(),
-                 [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); });
+  std::transform(word.begin(), word.end(), word.begin(), [](char c) {
+    return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  });
   std::string_view w = word;
   if (w.starts_with('+') || w.starts_with('-')) w.remove_prefix(1);
   if (w.starts_with('.')) w.remove_prefix(1);
@@ -88,9 +95,9 @@ std::string list_expected(const units::Dimension* dimension, std::size_t exact_s
   const std::string unit = dimension != nullptr ? units::si_unit(*dimension) : "";
   const std::string one = unit.empty() ? "1" : fmt::format("1 {}", unit);
   if (exact_size == 0) {
-    return unit.empty() ? "expected a list of numbers, e.g. [0.5, 1]"
-                        : fmt::format("expected a list of values in {}, e.g. [{}, 2 {}]", unit,
-                                      one, unit);
+    return unit.empty()
+               ? "expected a list of numbers, e.g. [0.5, 1]"
+               : fmt::format("expected a list of values in {}, e.g. [{}, 2 {}]", unit, one, unit);
   }
   std::vector<std::string> example(exact_size, one);
   return fmt::format("expected a list of {} {}, e.g. [{}]", exact_size,
@@ -120,7 +127,8 @@ std::string Range::describe() const {
   const bool has_lo = std::isfinite(lo);
   const bool has_hi = std::isfinite(hi);
   if (has_lo && has_hi) {
-    return fmt::format("must be in {}{}, {}{}", lo_closed ? '[' : '(', lo, hi, hi_closed ? ']' : ')');
+    return fmt::format("must be in {}{}, {}{}", lo_closed ? '[' : '(', lo, hi,
+                       hi_closed ? ']' : ')');
   }
   if (has_lo) return fmt::format("must be {} {}", lo_closed ? ">=" : ">", lo);
   if (has_hi) return fmt::format("must be {} {}", hi_closed ? "<=" : "<", hi);
@@ -378,7 +386,8 @@ std::size_t MapReader::choice(std::string_view key, const std::vector<std::strin
   assert(default_index < names.size() && "the default value is not in the table");
   std::size_t index = default_index;
   if (const Item* item = take(key)) {
-    const std::string& text = scalar(*item, fmt::format("expected one of {}", list_of_names(names)));
+    const std::string& text =
+        scalar(*item, fmt::format("expected one of {}", list_of_names(names)));
     const auto it = std::find(names.begin(), names.end(), text);
     if (it == names.end()) {
       const std::string_view guess = closest_match(text, names);
@@ -418,8 +427,7 @@ void MapReader::quantity_list(std::string_view key, std::vector<double>& values,
   read_list(key, values, &dimension, rule, 0);
 }
 
-void MapReader::number_list(std::string_view key, std::vector<double>& values,
-                            const Range& rule) {
+void MapReader::number_list(std::string_view key, std::vector<double>& values, const Range& rule) {
   read_list(key, values, nullptr, rule, 0);
 }
 
@@ -449,9 +457,10 @@ void MapReader::finish() {
     const std::vector<std::string_view> candidates(known_.begin(), known_.end());
     const std::string_view guess = closest_match(item.key, candidates);
     const std::string rule =
-        !guess.empty()        ? fmt::format("unknown key; did you mean '{}'?", guess)
-        : candidates.empty()  ? std::string("unknown key; this section takes no keys")
-                              : fmt::format("unknown key; expected one of {}", list_of_names(candidates));
+        !guess.empty() ? fmt::format("unknown key; did you mean '{}'?", guess)
+        : candidates.empty()
+            ? std::string("unknown key; this section takes no keys")
+            : fmt::format("unknown key; expected one of {}", list_of_names(candidates));
     throw key_error(location_of(item.key_node.Mark(), context_.file), key_path(printable(item.key)),
                     rule);
   }

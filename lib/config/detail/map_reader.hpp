@@ -39,8 +39,8 @@ namespace p2f::config::detail {
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();  ///< Lower bound.
   double hi = std::numeric_limits<double>::infinity();   ///< Upper bound.
-  bool lo_closed = true;  ///< Whether `lo` itself is allowed.
-  bool hi_closed = true;  ///< Whether `hi` itself is allowed.
+  bool lo_closed = true;                                 ///< Whether `lo` itself is allowed.
+  bool hi_closed = true;                                 ///< Whether `hi` itself is allowed.
 
   /// True when `x` lies in the interval (never for NaN).
   bool contains(double x) const;
@@ -211,7 +211,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b);
 /// The candidate closest to `word` when it is a likely typo, else empty: the first candidate
 /// that `word` (3 characters or more) begins, else the one at the smallest case-insensitive
 /// edit distance when that distance is at most max(1, length / 3).
-std::string_view closest_match(std::string_view word, const std::vector<std::string_view>& candidates);
+std::string_view closest_match(std::string_view word,
+                               const std::vector<std::string_view>& candidates);
 
 /// How a node is shown in messages: the scalar text (in double quotes when quoted in the file;
 /// control characters replaced by '?', cut to 60 characters), `[1, 2, 3]` for a short list of

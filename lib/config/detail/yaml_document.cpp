@@ -2,20 +2,68 @@
 
 #include <fmt/format.h>
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <sstream>
 #include <vector>
 
 namespace p2f::config::detail {
 namespace {
 
 InputError too_large(const std::string& file) {
-  return InputError(fmt::format("{}: the document is larger than {} bytes; a scenario is a short "
-                                "text file",
-                                file, max_document_bytes));
+  return InputError(
+      fmt::format("{}: the document is larger than {} bytes; a scenario is a short "
+                  "text file",
+                  file, max_document_bytes));
+}
+
+/// Records where each document starts and ignores every other event.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// Throws unless `text` holds at most one document.
+///
+/// Not YAML::LoadAll: in yaml-cpp 0.7 it never returns on a text starting with ',' (the parser
+/// reports an empty document without consuming the token, again and again, until memory runs
+/// out; found by tests/fuzz/fuzz_yaml). So the documents are walked one event pass at a time,
+/// at most three of them, and a document that starts where the previous one did means the
+/// parser is stuck on a token it cannot use.
+void require_single_document(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  if (!parser.HandleNextDocument(starts) || !parser.HandleNextDocument(starts)) return;
+  parser.HandleNextDocument(starts);  // a third one tells a stuck parser from a real document
+  const std::vector<YAML::Mark>& m = starts.marks;
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    if (m[i].pos != m[i - 1].pos) continue;
+    const auto at = static_cast<std::size_t>(m[i].pos);
+    throw input_error(location_of(m[i], file), "", "",
+                      at < text.size() ? fmt::format("malformed YAML: unexpected '{}'", text[at])
+                                       : std::string("malformed YAML"));
+  }
+  throw input_error(location_of(m[1], file), "", "",
+                    "more than one YAML document (a second '---' or '...' line); a scenario is "
+                    "one document");
 }
 
 }  // namespace
@@ -27,9 +75,11 @@ SourceLocation location_of(const YAML::Mark& mark, const std::string& file) {
 
 YamlDocument parse_yaml(std::string_view text, const std::string& file) {
   if (text.size() > max_document_bytes) throw too_large(file);
-  std::vector<YAML::Node> documents;
+  const std::string copy(text);
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(std::string(text));
+    require_single_document(copy, file);
+    root = YAML::Load(copy);
   } catch (const YAML::DeepRecursion& e) {
     // yaml-cpp's own guard against stack exhaustion; its message ("bad file") says nothing.
     throw input_error(location_of(e.mark, file), "", "",
@@ -37,12 +87,7 @@ YamlDocument parse_yaml(std::string_view text, const std::string& file) {
   } catch (const YAML::Exception& e) {  // ParserException, and any other yaml-cpp failure
     throw input_error(location_of(e.mark, file), "", "", fmt::format("malformed YAML: {}", e.msg));
   }
-  if (documents.size() > 1) {
-    throw input_error(location_of(documents[1].Mark(), file), "", "",
-                      "more than one YAML document (a second '---' or '...' line); a scenario is "
-                      "one document");
-  }
-  return YamlDocument{documents.empty() ? YAML::Node() : documents.front(), file};
+  return YamlDocument{root, file};
 }
 
 std::string read_text_file(const std::string& path) {

@@ -183,7 +183,7 @@ void frames_collection(Context& c) {
     const std::string label = "frame_" + frame.substr(frame.rfind('/') + 1);
     c.xml.open("Grid", {{"Name", label}, {"GridType", "Collection"},
                         {"CollectionType", "Spatial"}});
-    c.xml.empty("Time", {{"Value", fmt::format("{:.17g}", *time)}});
+    c.xml.empty("Time", {{"Value", fmt::format("{}", *time)}});  // shortest exact form
     if (object_kind(c.file, frame + "/particles") == ObjectKind::group)
       spheres_grid(c, frame + "/particles", "spheres");
     if (object_kind(c.file, frame + "/pores") == ObjectKind::group)

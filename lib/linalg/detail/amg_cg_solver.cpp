@@ -77,6 +77,7 @@ class AmgCgSolver final : public SolverBase {
   Status analyse_impl(const SparseMatrix& A) override;
   Status factorise_impl(const SparseMatrix& A) override;
   SolveOutcome solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  bool uses_initial_guess() const override { return true; }
 
   IJVectorPtr make_vector() const;
   void set_vector(HYPRE_IJVector v, const Eigen::VectorXd& values);

@@ -15,6 +15,7 @@
 #include <cholmod.h>
 #include <fmt/format.h>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -112,6 +113,32 @@ void symmetric_lower_multiply(const std::vector<Long>& col_ptr, const std::vecto
   }
 }
 
+/// Column (original numbering) of the smallest diagonal entry of a supernodal factor L.
+Long smallest_pivot_column(const cholmod_factor& L) {
+  const auto* super = static_cast<const Long*>(L.super);
+  const auto* pi = static_cast<const Long*>(L.pi);
+  const auto* px = static_cast<const Long*>(L.px);
+  const auto* x = static_cast<const double*>(L.x);
+  Long best = 0;
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < L.nsuper; ++s) {
+    const Long rows = pi[s + 1] - pi[s];  // column j of supernode s: L(j, j) at px + j * (rows + 1)
+    for (Long j = 0; j < super[s + 1] - super[s]; ++j) {
+      const double pivot = x[px[s] + j * (rows + 1)];
+      if (pivot < smallest) smallest = pivot, best = super[s] + j;
+    }
+  }
+  return static_cast<const Long*>(L.Perm)[best];
+}
+
+/// Below this estimate (min L_jj / max L_jj)^2 the smallest pivot is within a few times the
+/// backward error of Cholesky (~ n eps ||A||, Higham 2002 Thm 10.3): numerically zero. Measured
+/// (bench/tests): singular graph Laplacians give 2e-16 (n = 100) to 5e-14 (n = 1e4), about
+/// n eps; PFV-shaped SPD systems give >= 2e-7 even with 6 decades of conductance.
+double singular_threshold(std::size_t n) {
+  return 10.0 * static_cast<double>(n) * std::numeric_limits<double>::epsilon();
+}
+
 class CholmodSolver final : public SolverBase {
  public:
   explicit CholmodSolver(const SolverParams& params)
@@ -123,6 +150,7 @@ class CholmodSolver final : public SolverBase {
   Status analyse_impl(const SparseMatrix& A) override;
   Status factorise_impl(const SparseMatrix& A) override;
   SolveOutcome solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  bool uses_initial_guess() const override { return false; }
 
   cholmod_sparse lower_view();
   void solve_into(const Eigen::VectorXd& b, Eigen::VectorXd& x);
@@ -189,6 +217,7 @@ Status CholmodSolver::factorise_impl(const SparseMatrix& A) {
   const int ok = cholmod_l_factorize(&view, factor_.get(), &common_.c);
   const int status = common_.c.status;
   report_fields().factor_bytes = factor_bytes();
+  report_fields().reciprocal_condition = 0.0;
   if (status == CHOLMOD_NOT_POSDEF) {
     const auto minor = static_cast<Long>(factor_->minor);
     const Long column = static_cast<const Long*>(factor_->Perm)[minor];
@@ -200,6 +229,15 @@ Status CholmodSolver::factorise_impl(const SparseMatrix& A) {
                     column, minor, A.rows()));
   }
   if (!ok || status < CHOLMOD_OK) throw_cholmod_error("factorize", status, A.rows());
+  const double rcond = cholmod_l_rcond(factor_.get(), &common_.c);
+  report_fields().reciprocal_condition = rcond;
+  if (rcond < singular_threshold(factor_->n))
+    return Status::failure(
+        StatusCode::singular,
+        fmt::format("linalg: the matrix is numerically singular: the smallest Cholesky pivot, "
+                    "at column {}, is round-off (reciprocal condition estimate {:.2g} < 10 n "
+                    "eps = {:.2g}); a cluster without imposed pressure?",
+                    smallest_pivot_column(*factor_), rcond, singular_threshold(factor_->n)));
   return Status::success();
 }
 

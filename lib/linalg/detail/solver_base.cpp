@@ -64,7 +64,7 @@ Status SolverBase::check_solve_inputs(const Eigen::VectorXd& b, Eigen::VectorXd&
     x.setZero(b.size());
     return Status::success();
   }
-  return check_finite(x, "x (initial guess)");
+  return uses_initial_guess() ? check_finite(x, "x (initial guess)") : Status::success();
 }
 
 Status SolverBase::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {

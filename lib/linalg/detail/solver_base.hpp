@@ -34,8 +34,11 @@ class SolverBase : public SpdSolver {
   virtual Status analyse_impl(const SparseMatrix& A) = 0;
   /// Numeric work on a matrix with the analysed pattern, finite values, positive diagonal.
   virtual Status factorise_impl(const SparseMatrix& A) = 0;
-  /// Solve with finite b (b != 0) and x of b's size (the initial guess).
+  /// Solve with finite b (b != 0) and x of b's size (the initial guess, finite, when
+  /// uses_initial_guess()).
   virtual SolveOutcome solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
+  /// Whether solve_impl starts from the content of x (iterative backends).
+  virtual bool uses_initial_guess() const = 0;
 
  private:
   enum class Stage { empty, analysed, factorised };

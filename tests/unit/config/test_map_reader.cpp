@@ -18,19 +18,19 @@ enum class Colour { red, green, blue };
 
 /// A Params-like struct exercising every reader function.
 struct Demo {
-  double length = 1e-3;                 // [m]
-  double ratio = 0.5;                   // [-], in [0, 1]
-  double porosity = 0.7;                // [-], in (0.5, 1)
-  std::int64_t count = 3;               // >= 1
+  double length = 1e-3;    // [m]
+  double ratio = 0.5;      // [-], in [0, 1]
+  double porosity = 0.7;   // [-], in (0.5, 1)
+  std::int64_t count = 3;  // >= 1
   std::uint64_t seed = 1;
   int small = 2;
   bool flag = true;
   std::string name = "demo";
   Colour colour = Colour::red;
-  std::vector<double> sizes;            // [m]
-  std::vector<double> fractions;        // [-]
-  Vec3 aspect = Vec3(1.0, 1.0, 1.0);    // [-]
-  Vec3 box = Vec3(1e-2, 1e-2, 1e-2);    // [m]
+  std::vector<double> sizes;          // [m]
+  std::vector<double> fractions;      // [-]
+  Vec3 aspect = Vec3(1.0, 1.0, 1.0);  // [-]
+  Vec3 box = Vec3(1e-2, 1e-2, 1e-2);  // [m]
 };
 
 void read_demo(MapReader& r, Demo& d) {
@@ -86,9 +86,8 @@ TEST_CASE("config: absent keys keep their defaults and are recorded", "[config]"
   CHECK(d.colour == Colour::red);
   CHECK(context.resolved.key_paths() ==
         std::vector<std::string>{"demo.length", "demo.ratio", "demo.porosity", "demo.count",
-                                 "demo.seed", "demo.small", "demo.flag", "demo.name",
-                                 "demo.colour", "demo.sizes", "demo.fractions", "demo.aspect",
-                                 "demo.box"});
+                                 "demo.seed", "demo.small", "demo.flag", "demo.name", "demo.colour",
+                                 "demo.sizes", "demo.fractions", "demo.aspect", "demo.box"});
 }
 
 TEST_CASE("config: a null section means all defaults", "[config]") {
@@ -113,7 +112,8 @@ TEST_CASE("config: a quantity accepts a plain SI number or a string with units",
 TEST_CASE("config: a quantity with the wrong dimension names both dimensions", "[config]") {
   CHECK(error_of("  length: 3 kg\n") ==
         "case.yaml:2:11: demo.length = 3 kg (expected a length [m], got a mass [kg])");
-  CHECK(error_of("  length: 3 kgg\n") == "case.yaml:2:11: demo.length = 3 kgg (unknown unit 'kgg')");
+  CHECK(error_of("  length: 3 kgg\n") ==
+        "case.yaml:2:11: demo.length = 3 kgg (unknown unit 'kgg')");
   CHECK(error_of("  length: abc\n") ==
         "case.yaml:2:11: demo.length = abc (expected a length [m], e.g. '1 m')");
 }
@@ -181,8 +181,9 @@ TEST_CASE("config: integers must be decimal and within their type", "[config]") 
         "[-9223372036854775808, 9223372036854775807])");
   CHECK(error_of("  seed: -1\n") ==
         "case.yaml:2:9: demo.seed = -1 (must be an integer in [0, 18446744073709551615])");
-  CHECK(error_of("  small: 3000000000\n") ==
-        "case.yaml:2:10: demo.small = 3000000000 (must be an integer in [-2147483648, 2147483647])");
+  CHECK(
+      error_of("  small: 3000000000\n") ==
+      "case.yaml:2:10: demo.small = 3000000000 (must be an integer in [-2147483648, 2147483647])");
   CHECK(error_of("  count: --1\n") == "case.yaml:2:10: demo.count = --1 (must be an integer)");
 }
 
@@ -196,7 +197,14 @@ TEST_CASE("config: strings must be printable UTF-8", "[config]") {
   CHECK(error_of("  name: a\xFF\n") ==
         "case.yaml:2:9: demo.name = a\xFF (must be printable UTF-8 text without control "
         "characters)");
-  CHECK(error_of("  name: [a]\n") == "case.yaml:2:9: demo.name = [a] (expected a string, got a list)");
+  CHECK(read("  name: \xF0\x9F\x98\x80\n").name == "\xF0\x9F\x98\x80");  // 4-byte sequence
+  for (const char* bad : {"\xC0\x80", "\xED\xA0\x80", "a\xE2\x82", "\xC2\x85", "\x7F"}) {
+    INFO(bad);  // overlong NUL, surrogate, truncated, C1 control, DEL
+    CHECK_THAT(error_of(std::string("  name: \"") + bad + "\"\n"),
+               Catch::EndsWith("(must be printable UTF-8 text without control characters)"));
+  }
+  CHECK(error_of("  name: [a]\n") ==
+        "case.yaml:2:9: demo.name = [a] (expected a string, got a list)");
 }
 
 TEST_CASE("config: enumerations accept only their names and suggest the closest", "[config]") {
@@ -243,7 +251,8 @@ TEST_CASE("config: a vec3 needs exactly three numbers", "[config]") {
 }
 
 TEST_CASE("config: a scalar or a list where a mapping is expected is rejected", "[config]") {
-  CHECK(error_of("  3\n") == "case.yaml:2:3: demo = 3 (must be a mapping: one 'key: value' per line)");
+  CHECK(error_of("  3\n") ==
+        "case.yaml:2:3: demo = 3 (must be a mapping: one 'key: value' per line)");
   CHECK(error_of("  - a\n") ==
         "case.yaml:2:3: demo = [a] (must be a mapping: one 'key: value' per line)");
 }
@@ -319,7 +328,7 @@ TEST_CASE("config: edit distance counts insertions, deletions and substitutions"
   CHECK(edit_distance("flaw", "lawn") == 2);
   CHECK(edit_distance("bleu", "blue") == 1);  // one transposition
   CHECK(edit_distance("ab", "ba") == 1);
-  CHECK(edit_distance("ca", "abc") == 3);     // OSA, not unrestricted Damerau (2)
+  CHECK(edit_distance("ca", "abc") == 3);  // OSA, not unrestricted Damerau (2)
 }
 
 TEST_CASE("config: closest_match suggests only likely typos", "[config]") {

@@ -1,6 +1,7 @@
 #include "config/detail/resolved_tree.hpp"
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
@@ -28,8 +29,7 @@ TEST_CASE("config: number_text is the shortest text that reads back exactly", "[
   }
 }
 
-TEST_CASE("config: the resolved tree nests dotted paths and keeps sections together",
-          "[config]") {
+TEST_CASE("config: the resolved tree nests dotted paths and keeps sections together", "[config]") {
   ResolvedTree tree;
   tree.add({"psd.kind", {"bidisperse"}, false, false, "monodisperse | bidisperse"});
   tree.add({"cloud.n", {"2000"}, false, false, ""});
@@ -53,16 +53,17 @@ TEST_CASE("config: the resolved tree nests dotted paths and keeps sections toget
 }
 
 TEST_CASE("config: text settings are quoted so that they read back byte for byte", "[config]") {
-  const std::string tricky[] = {"~", "null", "true", "123", "", " lead", "a # b", "- x", "'q'",
-                                "\"dq\"", "caf\xC3\xA9", "back\\slash", "[x]", "{y}", "*z", "&w"};
+  const std::string tricky[] = {
+      "~",   "null",   "true",        "123",         "",    " lead", "a # b", "- x",
+      "'q'", "\"dq\"", "caf\xC3\xA9", "back\\slash", "[x]", "{y}",   "*z",    "&w"};
   ResolvedTree tree;
   for (std::size_t i = 0; i < std::size(tricky); ++i) {
-    tree.add({"s.k" + std::to_string(i), {tricky[i]}, false, true, ""});
+    tree.add({fmt::format("s.k{}", i), {tricky[i]}, false, true, ""});
   }
   const YAML::Node back = YAML::Load(tree.yaml());
   for (std::size_t i = 0; i < std::size(tricky); ++i) {
     INFO(tricky[i]);
-    CHECK(back["s"]["k" + std::to_string(i)].Scalar() == tricky[i]);
+    CHECK(back["s"][fmt::format("k{}", i)].Scalar() == tricky[i]);  // (fmt: GCC 12 -Wrestrict)
   }
 }
 

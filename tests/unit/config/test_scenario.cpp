@@ -91,8 +91,8 @@ TEST_CASE("config: an absent section keeps its defaults while others are read", 
 }
 
 TEST_CASE("config: quantities are converted to SI", "[config]") {
-  const Scenario s = parse_scenario("psd:\n  diameter: 0.5 mm\n  coarse_diameter_max: 0.4 cm\n",
-                                    "case.yaml");
+  const Scenario s =
+      parse_scenario("psd:\n  diameter: 0.5 mm\n  coarse_diameter_max: 0.4 cm\n", "case.yaml");
   CHECK(s.psd.diameter == 5e-4);
   CHECK(s.psd.coarse_diameter_max == 4e-3);
   CHECK(parse_scenario("psd:\n  diameter: 5e-4\n", "case.yaml").psd.diameter == 5e-4);
@@ -130,7 +130,8 @@ TEST_CASE("config: the resolved YAML parses back to an identical scenario", "[co
 TEST_CASE("config: the resolved YAML holds every setting in SI numbers", "[config]") {
   const Scenario s = parse_scenario("psd:\n  diameter: 0.5 mm\n", "case.yaml");
   CHECK_THAT(s.resolved_yaml, Catch::Contains("  diameter: 0.0005  # [m]\n"));
-  CHECK_THAT(s.resolved_yaml, Catch::Contains("  kind: monodisperse  # monodisperse | bidisperse | sieve\n"));
+  CHECK_THAT(s.resolved_yaml,
+             Catch::Contains("  kind: monodisperse  # monodisperse | bidisperse | sieve\n"));
   CHECK_THAT(s.resolved_yaml, Catch::Contains("  name: \"result\"\n"));
   CHECK_THAT(s.resolved_yaml, Catch::Contains("  aspect: [1, 1, 1]\n"));
   CHECK_THAT(s.resolved_yaml, Catch::StartsWith("# pore2field scenario"));
@@ -139,12 +140,11 @@ TEST_CASE("config: the resolved YAML holds every setting in SI numbers", "[confi
 TEST_CASE("config: resolved_key_paths lists every setting in order", "[config]") {
   const Scenario s = parse_scenario("", "case.yaml");
   CHECK(resolved_key_paths(s) ==
-        std::vector<std::string>{"psd.kind", "psd.diameter", "psd.fine_mass_ratio",
-                                 "psd.fine_diameter_min", "psd.fine_diameter_max",
-                                 "psd.coarse_diameter_min", "psd.coarse_diameter_max",
-                                 "psd.sieve_diameters", "psd.sieve_passing", "cloud.n",
-                                 "cloud.porosity", "cloud.aspect", "cloud.seed",
-                                 "output.directory", "output.name", "output.write_text"});
+        std::vector<std::string>{
+            "psd.kind", "psd.diameter", "psd.fine_mass_ratio", "psd.fine_diameter_min",
+            "psd.fine_diameter_max", "psd.coarse_diameter_min", "psd.coarse_diameter_max",
+            "psd.sieve_diameters", "psd.sieve_passing", "cloud.n", "cloud.porosity", "cloud.aspect",
+            "cloud.seed", "output.directory", "output.name", "output.write_text"});
 }
 
 TEST_CASE("config: docs/config.md documents every resolved key", "[config]") {
@@ -160,8 +160,7 @@ TEST_CASE("config: docs/config.md documents every resolved key", "[config]") {
 
 TEST_CASE("config: an unknown top-level key is rejected with a suggestion", "[config]") {
   CHECK(error_of("psd:\n  kind: sieve\n  sieve_diameters: [1 mm, 2 mm]\n  sieve_passing: [0, 1]\n"
-                 "clod:\n  n: 3\n") ==
-        "case.yaml:5:1: clod (unknown key; did you mean 'cloud'?)");
+                 "clod:\n  n: 3\n") == "case.yaml:5:1: clod (unknown key; did you mean 'cloud'?)");
   CHECK(error_of("solver: {}\n") ==
         "case.yaml:1:1: solver (unknown key; expected one of psd, cloud, output)");
 }
@@ -181,7 +180,8 @@ TEST_CASE("config: errors in each section name the file, line, column, key, valu
         "case.yaml:3:3: psd.diamter (unknown key; did you mean 'diameter'?)");
   CHECK(error_of("psd:\n  kind: monodisperse\n  diameter: 3 kg\n") ==
         "case.yaml:3:13: psd.diameter = 3 kg (expected a length [m], got a mass [kg])");
-  CHECK(error_of("psd:\n  diameter: -1 mm\n") == "case.yaml:2:13: psd.diameter = -1 mm (must be > 0)");
+  CHECK(error_of("psd:\n  diameter: -1 mm\n") ==
+        "case.yaml:2:13: psd.diameter = -1 mm (must be > 0)");
   CHECK(error_of("cloud:\n  n: 0\n") == "case.yaml:2:6: cloud.n = 0 (must be >= 1)");
   CHECK(error_of("cloud:\n  porosity: 0.4\n") ==
         "case.yaml:2:13: cloud.porosity = 0.4 (must be in (0.5, 1))");
@@ -198,8 +198,8 @@ TEST_CASE("config: a missing file is an InputError naming it", "[config]") {
 }
 
 TEST_CASE("config: an empty file uses every default and messages name the file", "[config]") {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("p2f_test_scenario_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("p2f_test_scenario_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string empty = (dir / "empty.yaml").string();
   const std::string bad = (dir / "bad.yaml").string();

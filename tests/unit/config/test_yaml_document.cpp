@@ -67,7 +67,7 @@ TEST_CASE("config: a deeply nested document is an error, not a crash", "[config]
 
 TEST_CASE("config: a second YAML document is rejected", "[config]") {
   CHECK(error_of("a: 1\n---\nb: 2\n") ==
-        "case.yaml:3:1: more than one YAML document (a second '---' or '...' line); a scenario "
+        "case.yaml:2:1: more than one YAML document (a second '---' or '...' line); a scenario "
         "is one document");
   CHECK_NOTHROW(parse_yaml("---\na: 1\n...\n", "case.yaml"));
 }
@@ -106,8 +106,7 @@ TEST_CASE("config: a missing or unreadable file names the file and the reason", 
   CHECK_THROWS_WITH(read_text_file("no_such_dir/x.yaml"),
                     "cannot read 'no_such_dir/x.yaml': No such file or directory");
   const TempFile file("a: 1\n");
-  CHECK_THROWS_WITH(read_text_file(file.dir()),
-                    "cannot read '" + file.dir() + "': Is a directory");
+  CHECK_THROWS_WITH(read_text_file(file.dir()), "cannot read '" + file.dir() + "': Is a directory");
   if (::geteuid() != 0) {  // root reads anything
     std::filesystem::permissions(file.path(), std::filesystem::perms::none);
     CHECK_THROWS_WITH(read_text_file(file.path()),
@@ -118,6 +117,7 @@ TEST_CASE("config: a missing or unreadable file names the file and the reason", 
 TEST_CASE("config: a file larger than the limit is rejected", "[config]") {
   const TempFile file(std::string(max_document_bytes + 1, '#'));
   CHECK_THROWS_WITH(read_text_file(file.path()),
-                    file.path() + ": the document is larger than 1048576 bytes; a scenario is a "
-                                  "short text file");
+                    file.path() +
+                        ": the document is larger than 1048576 bytes; a scenario is a "
+                        "short text file");
 }

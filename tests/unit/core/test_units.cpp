@@ -191,11 +191,22 @@ TEST_CASE("core: malformed quantities are rejected with the reason", "[core][uni
   CHECK(parse_error("1 kg*/m") == "unexpected '/' where a unit was expected in '1 kg*/m'");
   CHECK(parse_error("1 m!") == "unexpected '!' in '1 m!'");
   CHECK(parse_error("0x10") == "unknown unit 'x' in '0x10'");
-  CHECK(parse_error("5 1") == "a unit expression may start with '1' only before '/' (as in '1/s') in '5 1'");
+  CHECK(parse_error("5 1") ==
+        "a unit expression may start with '1' only before '/' (as in '1/s') in '5 1'");
   CHECK(parse_error("1 2") == "unexpected '2' where a unit was expected in '1 2'");
   CHECK(parse_error("1e300 Gm^12") == "value out of range after unit conversion in '1e300 Gm^12'");
-  CHECK(parse_error("1e-300 pm^12") == "value out of range after unit conversion in '1e-300 pm^12'");
+  CHECK(parse_error("1e-300 pm^12") ==
+        "value out of range after unit conversion in '1e-300 pm^12'");
+  CHECK(parse_error("1 m^-2147483648") ==
+        "exponent out of range (at most 12 in magnitude) in '1 m^-2147483648'");
+  CHECK(parse_error("1e-9223372036854775808") == "number out of range in '1e-9223372036854775808'");
   CHECK(parse_error("1 %") == "unexpected '%' where a unit was expected in '1 %'");
+}
+
+TEST_CASE("core: the sign of zero is kept", "[core][units]") {
+  CHECK(std::signbit(parse_ok("-0").value));
+  CHECK(std::signbit(parse_ok("-0 mm").value));
+  CHECK_FALSE(std::signbit(parse_ok("0 mm").value));
 }
 
 TEST_CASE("core: long inputs are cut in error messages", "[core][units]") {

@@ -265,3 +265,65 @@ TEST_CASE("io: hdf5_version reports the library linked in", "[io]") {
   CHECK(io::hdf5_version() ==
         std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(release));
 }
+
+TEST_CASE("io: no HDF5 identifier stays open after writing, reading or failing", "[io]") {
+  TempDir dir;
+  const auto open_ids = [] { return H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL); };
+  REQUIRE(open_ids() == 0);
+  {
+    io::ResultsWriter w(dir.file("r.h5"), results_metadata());
+    write_three_frames(w);
+    CHECK_THROWS_AS(w.write_frame(0, 0, some_particles(2, 0), {{"x", "1", {1}, {}}}), RunError);
+    w.finish();
+  }
+  {
+    io::ResultsWriter unfinished(dir.file("u.h5"), results_metadata());
+    unfinished.write_frame(0, 0, some_particles(2, 0));
+  }
+  CHECK(open_ids() == 0);
+  particles::Packing p;
+  p.box.hi = Vec3(1, 1, 1);
+  p.spheres.add(Vec3(0.5, 0.5, 0.5), 0.1);
+  io::write_packing(dir.file("p.h5"), p, {});
+  io::read_packing(dir.file("p.h5"));
+  io::describe_file(dir.file("r.h5"));
+  io::read_metadata(dir.file("u.h5.partial"));
+  CHECK_THROWS_AS(io::read_packing(dir.file("r.h5")), InputError);  // a results file
+  {
+    H5File f(dir.file("p.h5"), true);
+    f.remove("/spheres/id");
+  }
+  CHECK_THROWS_AS(io::read_packing(dir.file("p.h5")), InputError);
+  CHECK(open_ids() == 0);
+}
+
+TEST_CASE("io: a frame without particles is stored and left out of the XDMF", "[io]") {
+  TempDir dir;
+  {
+    io::ResultsWriter w(dir.file("r.h5"), results_metadata());
+    w.write_frame(0.0, 0, particles::ParticleSet{});
+    w.write_frame(1.0, 1, some_particles(2, 0.0));
+    w.finish();
+  }
+  H5File f(dir.file("r.h5"));
+  CHECK(f.shape("/frames/000000/particles/position") == std::vector<hsize_t>{0, 3});
+  const auto doc = io::test::check_xdmf(dir.path() / "r.xdmf");
+  const auto frames = doc->all("Domain").at(0)->kids("Grid").at(0)->kids("Grid");
+  REQUIRE(frames.size() == 2);
+  CHECK(frames[0]->kids("Grid").empty());
+  CHECK(frames[1]->kids("Grid").size() == 1);
+}
+
+TEST_CASE("io: field names with XML special characters are escaped in the XDMF", "[io]") {
+  TempDir dir;
+  const std::string name = "a&b\"<c>'d";
+  {
+    io::ResultsWriter w(dir.file("r.h5"), results_metadata());
+    w.write_frame(0.0, 0, some_particles(2, 0.0), {{name, "1", {1, 2}, {}}});
+    w.finish();
+  }
+  const auto doc = io::test::check_xdmf(dir.path() / "r.xdmf");
+  std::set<std::string> names;
+  for (const auto* a : doc->all("Attribute")) names.insert(a->attr("Name"));
+  CHECK(names.count(name) == 1);
+}

@@ -25,9 +25,15 @@ TEST_CASE("particles: bidisperse sampling meets the fine mass ratio", "[particle
   for (double M : {0.0, 0.1, 0.3, 0.5, 0.9, 1.0}) {
     const auto d = sample_diameters(paper_mixture(M), 2000, rng);
     REQUIRE(d.size() == 2000);
-    // A coarse sphere weighs ~150 fine ones: with 2000 spheres the achievable ratio is within
-    // one coarse sphere's share of the mass; 0.01 is well above that and far below M's step.
-    CHECK(mass_fraction_finer(d, 1e-3) == Approx(M).margin(0.01));
+    // A coarse sphere weighs ~150 fine ones, so a finite sample can only approach M in steps
+    // of one coarse sphere's share of the mass (large when coarse spheres are few, M near 1):
+    // the sample must be within that share, plus 0.5 % for the drawn sizes.
+    double total = 0, largest = 0;
+    for (double x : d) {
+      total += x * x * x;
+      largest = std::max(largest, x * x * x);
+    }
+    CHECK(mass_fraction_finer(d, 1e-3) == Approx(M).margin(largest / total + 0.005));
     for (double x : d) CHECK(((x >= 0.50e-3 && x <= 0.63e-3) || (x >= 2.80e-3 && x <= 3.15e-3)));
   }
 }

@@ -1,0 +1,2 @@
+base: &b {n: 5}
+cloud: *b

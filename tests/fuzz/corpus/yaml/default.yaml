@@ -1,0 +1,27 @@
+# pore2field example scenario: a loose bi-disperse cloud of 2000 spheres.
+#
+#   pore2field validate config/default.yaml             # check it
+#   pore2field validate --resolved config/default.yaml  # every setting, defaults filled in
+#   pore2field run config/default.yaml
+#
+# Every key, its unit, default and allowed range: docs/config.md. Quantities take units
+# ("0.5 mm", "2.8e-3 m"); a plain number is in SI units.
+
+psd:                          # particle size distribution
+  kind: bidisperse            # monodisperse | bidisperse | sieve
+  fine_mass_ratio: 0.3        # M = m_fine / (m_fine + m_coarse)
+  fine_diameter_min: 0.50 mm  # fine class, uniform in diameter
+  fine_diameter_max: 0.63 mm
+  coarse_diameter_min: 2.80 mm  # coarse class
+  coarse_diameter_max: 3.15 mm
+
+cloud:                        # loose random cloud, the packer's starting point
+  n: 2000                     # number of spheres
+  porosity: 0.7               # in (0.5, 1)
+  aspect: [1, 1, 1]           # box edge ratios x:y:z
+  seed: 1                     # random generator seed
+
+output:
+  directory: p2f_out          # created when missing
+  name: default               # files p2f_out/default.h5, default.xdmf, ...
+  write_text: true            # also default_packing.txt (x y z r per line)

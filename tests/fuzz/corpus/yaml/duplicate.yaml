@@ -1,0 +1,3 @@
+psd:
+  diameter: 1 mm
+  diameter: 2 mm

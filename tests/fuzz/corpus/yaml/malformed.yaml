@@ -1,0 +1,2 @@
+psd:
+  kind: [monodisperse

@@ -1,0 +1,3 @@
+output:
+  write_text: yes
+  name: "a\u0001"

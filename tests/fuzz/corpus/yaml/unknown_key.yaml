@@ -1,0 +1,3 @@
+psd:
+  kind: monodisperse
+  diamter: 1 mm

@@ -1,0 +1,194 @@
+// Degenerate inputs first (docs/CONVENTIONS.md): every failure is a Status, never an abort or
+// an exception.
+
+#include "linalg/model_problems.hpp"
+#include "linalg/spd_solver.hpp"
+#include "linalg_test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+using namespace p2f;
+using namespace p2f::linalg;
+using test::make_solver;
+using test::random_vector;
+
+namespace {
+
+const SolverKind both_kinds[] = {SolverKind::cholmod, SolverKind::amg_cg};
+
+/// A without row and column k (left with neither entries nor diagonal).
+SparseMatrix without_row(const SparseMatrix& A, int k) {
+  SparseMatrix B = A;
+  B.prune([k](int row, int col, double) { return row != k && col != k; });
+  B.makeCompressed();
+  return B;
+}
+
+/// Factorises A and then (if that worked) solves with b; returns the first failure.
+Status factorise_then_solve(SpdSolver& solver, const SparseMatrix& A, const Eigen::VectorXd& b) {
+  Status s;
+  REQUIRE_NOTHROW(s = solver.compute(A));
+  if (!s.ok()) return s;
+  Eigen::VectorXd x;
+  REQUIRE_NOTHROW(s = solver.solve(b, x));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("linalg: a graph Laplacian without Dirichlet nodes is reported singular", "[linalg]") {
+  RandomGraphParams p;
+  p.n_nodes = 1000;
+  p.n_dirichlet_nodes = 0;
+  const Eigen::VectorXd b = random_vector(p.n_nodes, 2);  // not in the range of A
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    p.seed = seed;
+    const SparseMatrix A = random_graph_laplacian(p);
+    auto direct = make_solver(SolverKind::cholmod, A.rows());
+    const Status s = factorise_then_solve(*direct, A, b);
+    INFO(s.message);
+    CHECK(s.code == StatusCode::singular);
+    CHECK_THAT(s.message, Catch::Contains("column"));
+
+    auto amg = make_solver(SolverKind::amg_cg, A.rows());
+    const Status t = factorise_then_solve(*amg, A, b);
+    INFO(t.message);
+    CHECK(t.code == StatusCode::not_converged);
+  }
+}
+
+TEST_CASE("linalg: an empty row is reported singular naming the row", "[linalg]") {
+  const SparseMatrix A = without_row(grid_laplacian(6, 6, 6), 17);
+  for (const SolverKind kind : both_kinds) {
+    INFO(test::name(kind));
+    auto solver = make_solver(kind, A.rows());
+    const Status s = factorise_then_solve(*solver, A, Eigen::VectorXd::Ones(A.rows()));
+    CHECK(s.code == StatusCode::singular);
+    CHECK_THAT(s.message, Catch::Contains("A(17, 17) = 0"));
+  }
+}
+
+TEST_CASE("linalg: an indefinite matrix fails clearly", "[linalg]") {
+  // 6 I - adjacency has eigenvalues in (0, 12); minus 3 I puts some below 0 while every
+  // diagonal entry stays positive (3), so only the factorisation or CG can see it.
+  SparseMatrix A = grid_laplacian(8, 8, 8);
+  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= 3.0;
+  const Eigen::VectorXd b = random_vector(A.rows(), 4);
+  auto direct = make_solver(SolverKind::cholmod, A.rows());
+  const Status s = factorise_then_solve(*direct, A, b);
+  CHECK(s.code == StatusCode::singular);
+  CHECK_THAT(s.message, Catch::Contains("not positive definite"));
+
+  auto amg = make_solver(SolverKind::amg_cg, A.rows());
+  const Status t = factorise_then_solve(*amg, A, b);
+  INFO(t.message);
+  CHECK_FALSE(t.ok());
+  CHECK_FALSE(t.message.empty());
+}
+
+TEST_CASE("linalg: NaN or Inf in the matrix, b or the initial guess is invalid input",
+          "[linalg]") {
+  const SparseMatrix A = grid_laplacian(4, 4, 4);
+  SparseMatrix bad = A;
+  bad.valuePtr()[5] = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
+  for (const SolverKind kind : both_kinds) {
+    INFO(test::name(kind));
+    auto solver = make_solver(kind, A.rows());
+    REQUIRE(solver->analyse(bad).ok());  // the analysis reads the pattern only
+    CHECK(solver->factorise(bad).code == StatusCode::invalid_input);
+    REQUIRE(solver->factorise(A).ok());
+    Eigen::VectorXd x;
+    b[3] = std::numeric_limits<double>::infinity();
+    CHECK(solver->solve(b, x).code == StatusCode::invalid_input);
+    CHECK_THAT(solver->report().status.message, Catch::Contains("b[3]"));
+    b[3] = 1.0;
+  }
+  auto amg = make_solver(SolverKind::amg_cg, A.rows());
+  REQUIRE(amg->compute(A).ok());
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(A.rows());
+  guess[0] = std::numeric_limits<double>::quiet_NaN();
+  CHECK(amg->solve(b, guess).code == StatusCode::invalid_input);
+}
+
+TEST_CASE("linalg: malformed matrices are refused by analyse", "[linalg]") {
+  const SparseMatrix A = grid_laplacian(3, 3, 3);
+  const SparseMatrix lower = A.triangularView<Eigen::Lower>();
+  SparseMatrix rectangular(4, 5);
+  rectangular.insert(0, 0) = 1.0;
+  rectangular.makeCompressed();
+  SparseMatrix uncompressed = A;
+  uncompressed.coeffRef(1, 1) += 1.0;
+  uncompressed.insert(0, 26) = -1e-3;  // leaves the matrix in uncompressed mode
+  for (const SolverKind kind : both_kinds) {
+    INFO(test::name(kind));
+    auto solver = make_solver(kind, A.rows());
+    Status s = solver->analyse(lower);
+    CHECK(s.code == StatusCode::invalid_input);
+    CHECK_THAT(s.message, Catch::Contains("both triangles"));
+    CHECK(solver->analyse(rectangular).code == StatusCode::invalid_input);
+    CHECK(solver->analyse(uncompressed).code == StatusCode::invalid_input);
+    CHECK(solver->analyse(SparseMatrix(0, 0)).code == StatusCode::invalid_input);
+  }
+}
+
+TEST_CASE("linalg: calls out of order are invalid input and a failure can be recovered from",
+          "[linalg]") {
+  const SparseMatrix A = grid_laplacian(4, 4, 4);
+  const SparseMatrix empty_row = without_row(A, 0);
+  for (const SolverKind kind : both_kinds) {
+    INFO(test::name(kind));
+    auto solver = make_solver(kind, A.rows());
+    Eigen::VectorXd x;
+    const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
+    CHECK(solver->factorise(A).code == StatusCode::invalid_input);
+    CHECK(solver->solve(b, x).code == StatusCode::invalid_input);
+    REQUIRE(solver->compute(A).ok());
+    CHECK(solver->solve(Eigen::VectorXd::Ones(3), x).code == StatusCode::invalid_input);
+
+    REQUIRE(solver->analyse(empty_row).ok());
+    CHECK(solver->factorise(empty_row).code == StatusCode::singular);
+    CHECK(solver->solve(b, x).code == StatusCode::invalid_input);  // no valid factorisation
+    REQUIRE(solver->compute(A).ok());
+    CHECK(solver->solve(b, x).ok());
+  }
+}
+
+TEST_CASE("linalg: AMG-CG out of iterations reports not_converged with the residual reached",
+          "[linalg]") {
+  const PfvLikeSystem system = pfv_like_system({.n_points = 6000, .seed = 3});
+  SolverParams params;
+  params.kind = SolverKind::amg_cg;
+  params.max_iterations = 2;
+  auto solver = SpdSolver::create(params, system.matrix.rows());
+  REQUIRE(solver->compute(system.matrix).ok());
+  Eigen::VectorXd x;
+  const Status s = solver->solve(system.rhs, x);
+  CHECK(s.code == StatusCode::not_converged);
+  CHECK_THAT(s.message, Catch::Contains("relative residual"));
+  CHECK(solver->report().iterations == 2);
+  CHECK(solver->report().relative_residual > 1e-10);
+  CHECK(solver->report().relative_residual < 1.0);  // the iterate is still an improvement
+  CHECK(x.allFinite());
+}
+
+TEST_CASE("linalg: invalid parameters are refused with the key and the rule", "[linalg]") {
+  SolverParams p;
+  CHECK_NOTHROW(p.validate());
+  p.relative_tolerance = 0.0;
+  CHECK_THROWS_WITH(p.validate(), "linear_solver.relative_tolerance = 0 (must be in (0, 1))");
+  p = {};
+  p.max_iterations = 0;
+  CHECK_THROWS_AS(p.validate(), InputError);
+  p = {};
+  p.threads = -1;
+  CHECK_THROWS_AS(SpdSolver::create(p, 10), InputError);
+  CHECK_THROWS_AS(SpdSolver::create(SolverParams{}, -1), InputError);
+  CHECK(solver_kind_from_string("amg_cg") == SolverKind::amg_cg);
+  CHECK_THROWS_WITH(solver_kind_from_string("lu"),
+                    "linear_solver.kind = lu (must be one of automatic, cholmod, amg_cg)");
+}
