@@ -45,6 +45,22 @@ io::PoreFrame pore_frame(const particles::Packing& packing, const pfv::Permeabil
   }
   f.cell_fields.push_back({"n_wall_vertices", "1", walls, {}});
   f.cell_fields.push_back({"isolated", "1", isolated, {}});
+
+  // Throats: segments between the power centres of their two cells.
+  f.throat_points = r.geometry.power_centre;
+  const auto& th = r.geometry.throats;
+  std::vector<double> g(th.size()), area(th.size()), rh(th.size());
+  for (std::size_t t = 0; t < th.size(); ++t) {
+    f.throat_segments.push_back({th[t].cell_a, th[t].cell_b});
+    g[t] = th[t].conductance;
+    area[t] = th[t].fluid_area;
+    rh[t] = th[t].hydraulic_radius;
+  }
+  f.throat_fields.push_back({"conductance", "m^3/(Pa*s)", g, {}});
+  f.throat_fields.push_back({"fluid_area", "m^2", area, {}});
+  f.throat_fields.push_back({"hydraulic_radius", "m", rh, {}});
+  for (const auto& a : r.axes)
+    f.throat_fields.push_back({std::string("flux_") + axis_name[a.axis], "m^3/s", a.flow.throat_flux, {}});
   return f;
 }
 

@@ -67,6 +67,12 @@ void check_frame(const particles::ParticleSet& p, const std::vector<Field>& fiel
         throw RunError(fmt::format("pore cell {} refers to point {}, outside [0, {})", c, v,
                                    n_points));
   check_fields(pores->cell_fields, pores->cells.size(), "pore cell", {"points", "cells"});
+  const auto n_throat_points = static_cast<std::int64_t>(pores->throat_points.size());
+  for (std::size_t t = 0; t < pores->throat_segments.size(); ++t)
+    for (std::int64_t v : pores->throat_segments[t])
+      if (v < 0 || v >= n_throat_points)
+        throw RunError(fmt::format("throat {} refers to point {}, outside [0, {})", t, v, n_throat_points));
+  check_fields(pores->throat_fields, pores->throat_segments.size(), "throat", {"points", "segments"});
 }
 
 void write_particles(hid_t frame, const particles::ParticleSet& p, const std::vector<Field>& fields) {
@@ -90,6 +96,15 @@ void write_pores(hid_t frame, const PoreFrame& pores) {
   detail::write_doubles(g.get(), "points", points.data(), {pores.points.size(), 3}, "m");
   detail::write_int64s(g.get(), "cells", cells.data(), {pores.cells.size(), 4}, "1");
   write_fields(g.get(), pores.cell_fields);
+  if (pores.throat_segments.empty()) return;
+  Handle t = detail::create_group(frame, "throats");
+  const std::vector<double> tp = detail::flatten(pores.throat_points);
+  std::vector<std::int64_t> segments;
+  segments.reserve(2 * pores.throat_segments.size());
+  for (const auto& seg : pores.throat_segments) segments.insert(segments.end(), seg.begin(), seg.end());
+  detail::write_doubles(t.get(), "points", tp.data(), {pores.throat_points.size(), 3}, "m");
+  detail::write_int64s(t.get(), "segments", segments.data(), {pores.throat_segments.size(), 2}, "1");
+  write_fields(t.get(), pores.throat_fields);
 }
 
 }  // namespace

@@ -41,6 +41,11 @@ struct PoreFrame {
   std::vector<Vec3> points;                        ///< Vertex coordinates [m].
   std::vector<std::array<std::int64_t, 4>> cells;  ///< Tetrahedra (indices into points).
   std::vector<Field> cell_fields;                  ///< One value per cell.
+  /// Throats as segments between two points (usually the power centres of the two cells),
+  /// written under `throats/` and shown as a Polyline grid; may be empty.
+  std::vector<Vec3> throat_points;                          ///< [m]
+  std::vector<std::array<std::int64_t, 2>> throat_segments; ///< Indices into throat_points.
+  std::vector<Field> throat_fields;                         ///< One value per segment.
 };
 
 /// Writes frames one by one.

@@ -97,13 +97,49 @@ std::vector<Edge> close_pairs(const BinnedPoints& bins, double radius, double de
     for (int z = std::max(0, cz - 1); z <= std::min(m - 1, cz + 1); ++z)
       for (int y = std::max(0, cy - 1); y <= std::min(m - 1, cy + 1); ++y)
         for (int x = std::max(0, cx - 1); x <= std::min(m - 1, cx + 1); ++x) {
-          const std::int64_t cell = x + static_cast<std::int64_t>(m) * (y + std::int64_t{m} * z);
+          const std::int64_t cell = x + std::int64_t{m} * (y + std::int64_t{m} * z);
           for (std::int64_t b = bins.cell_start[cell]; b < bins.cell_start[cell + 1]; ++b)
             if (b > static_cast<std::int64_t>(a) && (bins.points[b] - pa).norm() < radius)
               edges.push_back({static_cast<std::int64_t>(a), b, std::pow(10.0, exponent(rng))});
         }
   }
   return edges;
+}
+
+/// What each point of a PFV-shaped system is: a Dirichlet point (its pressure) or an unknown
+/// (its index), or neither when its cluster touches no Dirichlet point.
+struct PointRoles {
+  std::vector<double> pressure;  // 1 (face x = 0), 0 (face x = 1), NaN for the others
+  std::vector<int> unknown;      // index of the unknown, -1 for Dirichlet and dropped points
+  int n_unknowns = 0;
+  std::int64_t n_dirichlet = 0;
+  std::int64_t n_dropped = 0;
+};
+
+PointRoles assign_roles(const BinnedPoints& bins, const std::vector<Edge>& edges, double radius) {
+  const std::size_t n = bins.points.size();
+  PointRoles roles;
+  roles.pressure.assign(n, std::nan(""));
+  roles.unknown.assign(n, -1);
+  UnionFind clusters(n + 1);  // element n stands for the Dirichlet boundary
+  for (std::size_t a = 0; a < n; ++a) {
+    const double x = bins.points[a].x();
+    if (x < radius / 2 || x > 1.0 - radius / 2) {
+      roles.pressure[a] = x < 0.5 ? 1.0 : 0.0;
+      clusters.unite(a, n);
+      ++roles.n_dirichlet;
+    }
+  }
+  for (const Edge& e : edges)
+    clusters.unite(static_cast<std::size_t>(e.a), static_cast<std::size_t>(e.b));
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!std::isnan(roles.pressure[a])) continue;
+    if (clusters.find(a) == clusters.find(n))
+      roles.unknown[a] = roles.n_unknowns++;
+    else
+      ++roles.n_dropped;
+  }
+  return roles;
 }
 
 }  // namespace
@@ -155,7 +191,8 @@ SparseMatrix random_graph_laplacian(const RandomGraphParams& p) {
   std::vector<int> nodes(static_cast<std::size_t>(n));
   std::iota(nodes.begin(), nodes.end(), 0);
   std::shuffle(nodes.begin(), nodes.end(), rng);
-  for (int d = 0; d < p.n_dirichlet_nodes; ++d) t.emplace_back(nodes[d], nodes[d], p.dirichlet_weight);
+  for (int d = 0; d < p.n_dirichlet_nodes; ++d)
+    t.emplace_back(nodes[d], nodes[d], p.dirichlet_weight);
   return from_triplets(n, t);
 }
 
@@ -167,49 +204,33 @@ PfvLikeSystem pfv_like_system(const PfvLikeParams& p) {
   require(p.conductance_decades >= 0, "conductance_decades",
           fmt::format("{}", p.conductance_decades), "must be >= 0");
   std::mt19937_64 rng(p.seed);
-  const double radius =
-      std::cbrt(3.0 * p.mean_neighbours / (4.0 * std::numbers::pi * static_cast<double>(p.n_points)));
+  const double n = static_cast<double>(p.n_points);
+  const double radius = std::cbrt(3.0 * p.mean_neighbours / (4.0 * std::numbers::pi * n));
   const BinnedPoints bins = bin_random_points(p.n_points, radius, rng);
   const std::vector<Edge> edges = close_pairs(bins, radius, p.conductance_decades, rng);
+  const PointRoles roles = assign_roles(bins, edges, radius);
 
-  // Pressure per point: 1 at the inlet face, 0 at the outlet face, NaN for an unknown.
-  const std::size_t n = bins.points.size();
-  std::vector<double> pressure(n, std::nan(""));
-  UnionFind clusters(n + 1);  // element n: the Dirichlet boundary
   PfvLikeSystem system;
-  for (std::size_t a = 0; a < n; ++a) {
-    const double x = bins.points[a].x();
-    if (x < radius / 2 || x > 1.0 - radius / 2) {
-      pressure[a] = x < 0.5 ? 1.0 : 0.0;
-      clusters.unite(a, n);
-      ++system.n_dirichlet;
-    }
-  }
-  for (const Edge& e : edges) clusters.unite(static_cast<std::size_t>(e.a), static_cast<std::size_t>(e.b));
-
-  std::vector<int> unknown(n, -1);
-  int n_unknowns = 0;
-  for (std::size_t a = 0; a < n; ++a) {
-    if (!std::isnan(pressure[a])) continue;
-    if (clusters.find(a) == clusters.find(n)) unknown[a] = n_unknowns++;
-    else ++system.n_dropped;
-  }
+  system.n_dirichlet = roles.n_dirichlet;
+  system.n_dropped = roles.n_dropped;
+  system.rhs.setZero(roles.n_unknowns);
   std::vector<Triplet> t;
   t.reserve(4 * edges.size());
-  system.rhs.setZero(n_unknowns);
+  // Edge to an eliminated Dirichlet point: g on the diagonal, g p_D on the right-hand side.
+  const auto to_boundary = [&](int u, std::int64_t other, double g) {
+    const double p_other = roles.pressure[static_cast<std::size_t>(other)];
+    if (u < 0 || std::isnan(p_other)) return;
+    t.emplace_back(u, u, g);
+    system.rhs[u] += g * p_other;
+  };
   for (const Edge& e : edges) {
-    const int ua = unknown[static_cast<std::size_t>(e.a)], ub = unknown[static_cast<std::size_t>(e.b)];
+    const int ua = roles.unknown[static_cast<std::size_t>(e.a)];
+    const int ub = roles.unknown[static_cast<std::size_t>(e.b)];
     if (ua >= 0 && ub >= 0) add_edge(t, ua, ub, e.g);
-    const auto to_boundary = [&](int u, std::int64_t other) {
-      const double p_other = pressure[static_cast<std::size_t>(other)];
-      if (u < 0 || std::isnan(p_other)) return;
-      t.emplace_back(u, u, e.g);
-      system.rhs[u] += e.g * p_other;
-    };
-    to_boundary(ua, e.b);
-    to_boundary(ub, e.a);
+    to_boundary(ua, e.b, e.g);
+    to_boundary(ub, e.a, e.g);
   }
-  system.matrix = from_triplets(n_unknowns, t);
+  system.matrix = from_triplets(roles.n_unknowns, t);
   return system;
 }
 

@@ -1,6 +1,27 @@
 /// \file The solver interface: parameters, report, backend choice.
 ///
-/// Choice of `default_direct_max_unknowns` (SolverKind::automatic): MEASUREMENTS_PLACEHOLDER
+/// Choice of `default_direct_max_unknowns` = 1e5 (SolverKind::automatic), from
+/// benchmarks/linalg (PFV-shaped systems, relative tolerance 1e-10; 2-core AMD EPYC VM, OpenBLAS
+/// 2 threads, CHOLMOD 3.0.14, hypre 2.26; wall-clock seconds on a machine shared with other
+/// builds, so +-30 %; reference_2core.csv holds the full rows):
+///
+///   unknowns | CHOLMOD analyse  factorise  solve  factor   | AMG-CG setup  solve (its)  memory
+///   9.4e3    |         0.07     0.04       0.0007 3.5 MB   |        0.010  0.016 (23)   2.4 MB
+///   9.7e4    |         1.0      0.92       0.022  66 MB    |        0.18   0.31  (25)   25 MB
+///   1.96e5   |         2.6      3.7        0.043  165 MB   |        0.40   0.60  (26)   51 MB
+///   2.9e5    |         3.5      5.1        0.26   285 MB   |        0.76   0.99  (26)   77 MB
+///   9.9e5    |         15       28         0.45   1.46 GB  |        2.9    3.8   (28)   260 MB
+///
+/// AMG-CG grows linearly; CHOLMOD's factor grows like n^(4/3) and its factorisation faster
+/// than n^1.5 (nested dissection in 3-D). Once the factor exists a direct solve is 10-15 times
+/// cheaper than an AMG-CG solve, so the direct backend pays off when the coupled loop reuses a
+/// factorisation for several solves: break-even at about 3 solves per factorisation at 1e5
+/// unknowns, 6 at 2e5-3e5, 8-14 at 1e6. It also gives residuals of 1e-15 (mass balance to
+/// round-off, docs/MODEL.md section 4) whatever the conductance contrast. Up to 1e5 unknowns
+/// (about 15 000 particles) it costs at most ~2 s and ~100 MB per analysis + factorisation, so
+/// it is the default there; above, the factor passes 150 MB, a factorisation takes seconds to
+/// tens of seconds, and AMG-CG is the safer default. On machines with more cores CHOLMOD's
+/// BLAS-3 work scales and hypre (built without OpenMP) does not: raise `direct_max_unknowns`.
 
 #include "linalg/spd_solver.hpp"
 

@@ -51,8 +51,9 @@ SolverKind solver_kind_from_string(std::string_view name);
 
 /// Largest system [unknowns] that `automatic` gives to CHOLMOD. Measured on the PFV-shaped
 /// systems of benchmarks/linalg (random geometric graph, ~7 neighbours, 3 decades of
-/// conductance): see the measurements and the reasoning in spd_solver.cpp.
-inline constexpr std::int64_t default_direct_max_unknowns = 200000;
+/// conductance) on a 2-core machine: up to 1e5 unknowns a factorisation costs <= ~2 s and
+/// ~100 MB and beats AMG-CG from ~3 solves per factorisation; see spd_solver.cpp for the table.
+inline constexpr std::int64_t default_direct_max_unknowns = 100000;
 
 /// Options of the linear solver (YAML section `linear_solver`).
 struct SolverParams {
@@ -68,7 +69,7 @@ struct SolverParams {
   int max_refinement_steps = 2;
   /// BLAS threads for the direct backend [-], >= 0; 0 keeps the process's setting
   /// (OPENBLAS_NUM_THREADS, or all cores). Applied process-wide through
-  /// openblas_set_num_threads when a CHOLMOD solver factorises. The AMG backend always runs on
+  /// openblas_set_num_threads when a CHOLMOD solver factorises or solves. The AMG backend always runs on
   /// one core (Debian's hypre is built without OpenMP), so it ignores this.
   int threads = 0;
   /// Largest number of unknowns `automatic` solves with CHOLMOD [-], >= 0.
@@ -110,13 +111,17 @@ struct SolveReport {
   /// Fill-reducing ordering the direct backend used ("metis", "amd", ...); empty for amg_cg.
   std::string ordering;
 
-  /// One line for logs, e.g.
-  /// `cholmod (metis): ok, residual 3.1e-15 after 0 steps; analyse 0.21 s, factorise 1.3 s,
-  ///  solve 0.05 s, factor 812.4 MB`.
+  /// One line for logs, e.g. `cholmod (metis): ok, residual 2.2e-15 after 0 refinement
+  /// steps; analyse 1.03 s, factorise 0.93 s, solve 0.0212 s, factor 66.0 MB`; a failure adds
+  /// its message in parentheses after the code.
   std::string summary() const;
 };
 
 /// A sparse SPD solver for one sparsity pattern (create one per mesh).
+///
+/// Whatever is wrong with the matrix or the vectors is reported through a Status. Only
+/// failures that are not about the input (out of memory, integer overflow inside CHOLMOD, MPI
+/// that cannot start) throw RunError.
 ///
 /// Not thread-safe: call one object from one thread at a time. Objects of the AMG backend
 /// share hypre's process-wide state, so do not run two of them concurrently either; and do not
@@ -143,15 +148,20 @@ class SpdSolver {
   virtual Status analyse(const SparseMatrix& A) = 0;
 
   /// Numeric step for a matrix with the pattern given to analyse(): Cholesky factorisation
-  /// (cholmod) or BoomerAMG setup (amg_cg). `singular` when A is not positive definite (naming
-  /// the column), `invalid_input` for NaN/Inf values or another pattern.
+  /// (cholmod) or BoomerAMG setup (amg_cg). `singular`, naming a column, when a diagonal entry
+  /// is not positive, when the factorisation breaks down (not positive definite), or when its
+  /// smallest pivot is round-off (reciprocal_condition < 10 n eps: numerically singular, e.g. a
+  /// cluster without imposed pressure); `invalid_input` for NaN/Inf values or another pattern.
   virtual Status factorise(const SparseMatrix& A) = 0;
 
   /// Solves A x = b with the last successful factorisation. `x` is the initial guess of the
   /// iterative backend when it already has b's size (warm start), otherwise it starts from 0;
   /// the direct backend ignores its content. On return `x` holds the solution (or the last
   /// iterate with `not_converged`). `invalid_input` when b, or an initial guess the backend
-  /// uses, holds NaN/Inf.
+  /// uses, holds NaN/Inf. `not_converged`, with the residual reached, when CG misses the
+  /// tolerance within max_iterations or breaks down (AMG-CG cannot tell a singular or
+  /// indefinite matrix from a hard one; the direct backend can), or when the direct solve
+  /// misses it after the refinement steps.
   virtual Status solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
 
   /// analyse(A) then factorise(A); the first failure is returned.

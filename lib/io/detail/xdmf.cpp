@@ -153,20 +153,24 @@ void spheres_grid(Context& c, const std::string& group, const std::string& name)
   c.xml.close();
 }
 
-/// A Tetrahedron grid of the pores in `group` (points, cells, every per-cell dataset).
-void pores_grid(Context& c, const std::string& group, const std::string& name) {
+/// A grid of `topology` elements (Tetrahedron: 4 nodes, Polyline: 2) in `group`: its points,
+/// its connectivity dataset `connectivity` and every per-element dataset.
+void element_grid(Context& c, const std::string& group, const std::string& name, const std::string& topology,
+                  const std::string& connectivity, hsize_t nodes_per_element) {
   const hsize_t n_points = point_count(c, group + "/points");
-  const auto cells = numeric_dataset(c.file, group + "/cells");
+  const auto cells = numeric_dataset(c.file, group + "/" + connectivity);
   if (n_points == 0 || !cells || cells->type_class != H5T_INTEGER || cells->shape.size() != 2 ||
-      cells->shape[1] != 4 || cells->shape[0] == 0)
+      cells->shape[1] != nodes_per_element || cells->shape[0] == 0)
     return;
   c.xml.open("Grid", {{"Name", name}, {"GridType", "Uniform"}});
-  c.xml.open("Topology", {{"TopologyType", "Tetrahedron"},
-                          {"NumberOfElements", std::to_string(cells->shape[0])}});
-  data_item(c, group + "/cells", *cells);
+  Attributes topo{{"TopologyType", topology},
+                                                        {"NumberOfElements", std::to_string(cells->shape[0])}};
+  if (topology == "Polyline") topo.emplace_back("NodesPerElement", std::to_string(nodes_per_element));
+  c.xml.open("Topology", topo);
+  data_item(c, group + "/" + connectivity, *cells);
   c.xml.close();
   geometry(c, group + "/points");
-  attributes(c, group, cells->shape[0], "Cell", {"points", "cells"});
+  attributes(c, group, cells->shape[0], "Cell", {"points", connectivity});
   c.xml.close();
 }
 
@@ -187,7 +191,9 @@ void frames_collection(Context& c) {
     if (object_kind(c.file, frame + "/particles") == ObjectKind::group)
       spheres_grid(c, frame + "/particles", "spheres");
     if (object_kind(c.file, frame + "/pores") == ObjectKind::group)
-      pores_grid(c, frame + "/pores", "pores");
+      element_grid(c, frame + "/pores", "pores", "Tetrahedron", "cells", 4);
+    if (object_kind(c.file, frame + "/throats") == ObjectKind::group)
+      element_grid(c, frame + "/throats", "throats", "Polyline", "segments", 2);
     c.xml.close();
   }
   c.xml.close();

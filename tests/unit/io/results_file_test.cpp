@@ -327,3 +327,30 @@ TEST_CASE("io: field names with XML special characters are escaped in the XDMF",
   for (const auto* a : doc->all("Attribute")) names.insert(a->attr("Name"));
   CHECK(names.count(name) == 1);
 }
+
+TEST_CASE("io: throats are written as a Polyline grid with their fields", "[io]") {
+  TempDir dir;
+  io::PoreFrame pores = some_pores();
+  pores.throat_points = {Vec3(0.2, 0.2, 0.2), Vec3(0.6, 0.6, 0.6)};
+  pores.throat_segments = {{0, 1}};
+  pores.throat_fields.push_back({"flux_z", "m^3/s", {3.5e-9}, {}});
+  {
+    io::ResultsWriter w(dir.file("t.h5"), results_metadata());
+    w.write_frame(0.0, 0, some_particles(4, 0.0), {}, &pores);
+    w.finish();
+  }
+  const auto doc = io::test::check_xdmf(dir.path() / "t.xdmf");
+  const auto frame = doc->all("Domain").at(0)->kids("Grid").at(0)->kids("Grid").at(0);
+  const auto grids = frame->kids("Grid");
+  REQUIRE(grids.size() == 3);
+  CHECK(grids[2]->attr("Name") == "throats");
+  const auto* topology = grids[2]->kids("Topology").at(0);
+  CHECK(topology->attr("TopologyType") == "Polyline");
+  CHECK(topology->attr("NodesPerElement") == "2");
+  CHECK(topology->attr("NumberOfElements") == "1");
+  CHECK(grids[2]->kids("Attribute").at(0)->attr("Name") == "flux_z");
+  // A segment pointing outside the throat points is refused before anything is written.
+  pores.throat_segments = {{0, 2}};
+  io::ResultsWriter bad(dir.file("bad.h5"), results_metadata());
+  CHECK_THROWS_WITH(bad.write_frame(0.0, 0, some_particles(4, 0.0), {}, &pores), Catch::Contains("throat 0"));
+}

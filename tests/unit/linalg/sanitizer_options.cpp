@@ -6,9 +6,10 @@
 //   those libraries only. Matching needs whole stacks, hence the slow unwinder (Open MPI is
 //   built without frame pointers). ASAN_OPTIONS / LSAN_OPTIONS in the environment still
 //   override these defaults.
-// - MPI_Finalize dlcloses the plugins, after which LeakSanitizer's scan of the dynamic TLS of
-//   glibc 2.36 reads a stale entry and crashes ("Tracer caught signal 11"). Keeping the plugins
-//   loaded (an Open MPI MCA parameter) avoids that.
+// - During MPI_Init, hwloc loads its OpenCL plugin, whose libOpenCL allocates dynamic TLS, and
+//   unloads it again; at exit LeakSanitizer (GCC 12, glibc 2.36) scans the stale dynamic-TLS
+//   entry and crashes ("Tracer caught signal 11", "LeakSanitizer has encountered a fatal
+//   error"). Not loading hwloc's GPU plugins (useless to a one-rank CPU solver) avoids that.
 
 #if defined(__SANITIZE_ADDRESS__)
 #define P2F_TEST_ASAN 1
@@ -41,8 +42,8 @@ __attribute__((visibility("default"), used)) const char* __lsan_default_options(
 namespace {
 
 // Runs before main(), so before the first AMG solver starts MPI; keeps a user's own setting.
-const bool keep_mpi_plugins_loaded =
-    setenv("OMPI_MCA_mca_base_component_disable_dlclose", "1", /*overwrite=*/0) == 0;
+const bool hwloc_gpu_plugins_off =
+    setenv("HWLOC_PLUGINS_BLACKLIST", "hwloc_opencl,hwloc_gl", /*overwrite=*/0) == 0;
 
 }  // namespace
 
