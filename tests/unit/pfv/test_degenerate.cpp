@@ -97,3 +97,25 @@ TEST_CASE("pfv: an empty box is an input error, not a crash", "[pfv]") {
   CHECK_THROWS_AS(measure_permeability(p, FlowParams{}, PermeameterParams{}, linalg::SolverParams{}),
                   InputError);
 }
+
+TEST_CASE("pfv: a pore sealed by overlapping spheres is found, excluded and reported", "[pfv]") {
+  // Four spheres at the corners of a regular tetrahedron of edge a with a / sqrt(3) < R <
+  // a sqrt(3/8): every face is covered by the three discs (its farthest point from the
+  // corners is at a / sqrt(3)), but the centre (at a sqrt(3/8) from the corners) is void.
+  const double a = 1.0, R = 0.595;
+  particles::Packing p;
+  p.box = Box{Vec3::Constant(-2.0), Vec3::Constant(2.0)};
+  const Vec3 c[4] = {Vec3(1, 1, 1), Vec3(1, -1, -1), Vec3(-1, 1, -1), Vec3(-1, -1, 1)};
+  for (const Vec3& x : c) p.spheres.add(x * (a / std::sqrt(8.0)), R);
+  p.spheres.add(Vec3(1.5, 1.5, -1.5), 0.3);  // something else in the box
+  PermeameterParams perm;
+  perm.axes = {2};
+  const PermeabilityReport r = measure_permeability(p, FlowParams{}, perm, linalg::SolverParams{});
+  const auto& f = r.axes[0].flow;
+  REQUIRE(f.n_isolated_cells >= 1);
+  // The sectors of overlapping spheres overlap too: the model's void volume of the sealed cell
+  // is negative, and the geometry says so instead of hiding it.
+  CHECK(r.geometry.n_negative_void >= 1);
+  CHECK(r.axes[0].mass_balance < 1e-10);
+  CHECK(std::isfinite(r.axes[0].K));
+}
