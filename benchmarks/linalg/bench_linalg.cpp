@@ -5,7 +5,12 @@
 /// Usage: bench_linalg [--sizes 1e4,1e5,3e5] [--solvers cholmod,amg_cg] [--tolerance 1e-10]
 ///                     [--threads 0] [--solves 3] [--csv out.csv] [--json out.json]
 /// Writes one CSV row per (size, solver) to stdout or --csv, and with --json the metadata
-/// (commit, host, BLAS, threads) that scripts/plot_*.py print under the charts.
+/// (commit, host, BLAS, threads) that scripts/plot_*.py print under the charts. Columns:
+/// times from SolveReport [s] (solve_s: fastest of --solves cold solves), iterations,
+/// relative_residual [-], factor_bytes / factor_nonzeros (CHOLMOD), memory_delta_bytes (heap
+/// growth over create + analyse + factorise, both backends), peak_rss_bytes (process so far),
+/// setup_cpu_s / solve_cpu_s (process CPU time, all threads [s]). A progress line per solve
+/// goes to stderr. reference_2core.csv / .json: a run on the 2-core reference machine.
 
 #include "core/build_info.hpp"
 #include "core/provenance.hpp"

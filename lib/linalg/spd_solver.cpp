@@ -1,27 +1,29 @@
 /// \file The solver interface: parameters, report, backend choice.
 ///
-/// Choice of `default_direct_max_unknowns` = 1e5 (SolverKind::automatic), from
-/// benchmarks/linalg (PFV-shaped systems, relative tolerance 1e-10; 2-core AMD EPYC VM, OpenBLAS
-/// 2 threads, CHOLMOD 3.0.14, hypre 2.26; wall-clock seconds on a machine shared with other
-/// builds, so +-30 %; reference_2core.csv holds the full rows):
+/// Choice of `default_direct_max_unknowns` = 2e5 (SolverKind::automatic), from
+/// benchmarks/linalg on PFV-shaped systems, relative tolerance 1e-10, on the 2-core reference
+/// machine (AMD EPYC VM, OpenBLAS 0.3.21 with 2 threads, CHOLMOD 3.0.14, hypre 2.26), wall-clock
+/// seconds with other builds running (+-30 %); benchmarks/linalg/reference_2core.csv has the rows:
 ///
-///   unknowns | CHOLMOD analyse  factorise  solve  factor   | AMG-CG setup  solve (its)  memory
-///   9.4e3    |         0.07     0.04       0.0007 3.5 MB   |        0.010  0.016 (23)   2.4 MB
-///   9.7e4    |         1.0      0.92       0.022  66 MB    |        0.18   0.31  (25)   25 MB
-///   1.96e5   |         2.6      3.7        0.043  165 MB   |        0.40   0.60  (26)   51 MB
-///   2.9e5    |         3.5      5.1        0.26   285 MB   |        0.76   0.99  (26)   77 MB
-///   9.9e5    |         15       28         0.45   1.46 GB  |        2.9    3.8   (28)   260 MB
+///   unknowns | CHOLMOD analyse factorise solve   factor  | AMG-CG setup solve (its) heap
+///   9.4e3    |         0.08    0.06      0.0007  3.5 MB  |        0.009 0.021 (23)  2.4 MB
+///   9.7e4    |         0.71    0.80      0.016   66 MB   |        0.11  0.21  (25)  25 MB
+///   1.96e5   |         1.6     2.0       0.038   165 MB  |        0.36  0.60  (26)  51 MB
+///   2.9e5    |         3.8     2.1       0.049   285 MB  |        0.40  0.62  (26)  77 MB
+///   9.9e5    |         8.7     15.5      0.20    1.46 GB |        1.7   2.3   (28)  260 MB
 ///
-/// AMG-CG grows linearly; CHOLMOD's factor grows like n^(4/3) and its factorisation faster
-/// than n^1.5 (nested dissection in 3-D). Once the factor exists a direct solve is 10-15 times
-/// cheaper than an AMG-CG solve, so the direct backend pays off when the coupled loop reuses a
-/// factorisation for several solves: break-even at about 3 solves per factorisation at 1e5
-/// unknowns, 6 at 2e5-3e5, 8-14 at 1e6. It also gives residuals of 1e-15 (mass balance to
-/// round-off, docs/MODEL.md section 4) whatever the conductance contrast. Up to 1e5 unknowns
-/// (about 15 000 particles) it costs at most ~2 s and ~100 MB per analysis + factorisation, so
-/// it is the default there; above, the factor passes 150 MB, a factorisation takes seconds to
-/// tens of seconds, and AMG-CG is the safer default. On machines with more cores CHOLMOD's
-/// BLAS-3 work scales and hypre (built without OpenMP) does not: raise `direct_max_unknowns`.
+/// AMG-CG grows linearly. CHOLMOD's factor grows like n^(4/3) and its factorisation time like
+/// n^1.3 here (n^2 flops for 3-D nested dissection, partly absorbed by BLAS-3 running faster on
+/// larger supernodes), but once the factor exists a direct solve is 10-15 times
+/// cheaper than an AMG-CG solve: with the pattern analysed once per mesh, a factorisation pays
+/// for itself after about 3 solves up to 3e5 unknowns, 7 at 1e6. It also gives residuals of
+/// 1e-15, i.e. mass balance to round-off (docs/MODEL.md section 4), whatever the conductance
+/// contrast, and certifies singularity. Up to 2e5 unknowns (about 30 000 particles) the first
+/// analysis + factorisation stays under ~4 s and ~200 MB, so the direct backend is the
+/// default there; beyond, memory and factorisation time grow superlinearly (1.5 GB and ~24 s
+/// at 1e6 against 260 MB and 4 s for AMG-CG) and AMG-CG is the safer default. On machines with
+/// more cores CHOLMOD's BLAS-3 work scales and hypre (built without OpenMP) does not: raise
+/// `direct_max_unknowns` there.
 
 #include "linalg/spd_solver.hpp"
 

@@ -51,9 +51,10 @@ SolverKind solver_kind_from_string(std::string_view name);
 
 /// Largest system [unknowns] that `automatic` gives to CHOLMOD. Measured on the PFV-shaped
 /// systems of benchmarks/linalg (random geometric graph, ~7 neighbours, 3 decades of
-/// conductance) on a 2-core machine: up to 1e5 unknowns a factorisation costs <= ~2 s and
-/// ~100 MB and beats AMG-CG from ~3 solves per factorisation; see spd_solver.cpp for the table.
-inline constexpr std::int64_t default_direct_max_unknowns = 100000;
+/// conductance) on a 2-core machine: up to 2e5 unknowns the first analysis + factorisation
+/// costs <= ~4 s and ~200 MB, and a factorisation beats AMG-CG from ~3 solves; beyond, its
+/// memory and time grow superlinearly. The table and reasoning are in spd_solver.cpp.
+inline constexpr std::int64_t default_direct_max_unknowns = 200000;
 
 /// Options of the linear solver (YAML section `linear_solver`).
 struct SolverParams {

@@ -54,6 +54,21 @@ HYPRE_Int take_hypre_error() {
 }
 
 /// BoomerAMG as a preconditioner: one V-cycle per application, no output.
+///
+/// Measured on the PFV-shaped system of 2.9e5 unknowns (benchmarks/linalg, tolerance 1e-10,
+/// CPU seconds setup + solve, +-10 % on the shared 2-core machine; HMIS, ext+i, l1-GS unless
+/// stated):
+///   strength 0.25, no aggressive coarsening   13 its  0.69 + 0.48 s
+///   strength 0.25, aggressive on 1 level      36 its  0.60 + 0.99 s
+///   strength 0.5,  no aggressive coarsening   15 its  0.55 + 0.53 s  heap 98 MB
+///   strength 0.5,  aggressive on 1 level      26 its  0.45 + 0.70 s  heap 77 MB   <- chosen
+///   strength 0.7,  aggressive on 1 level      23 its  0.40 + 0.60 s
+///   PMIS instead of HMIS (0.5, aggressive)    26 its  0.43 + 0.70 s
+///   symmetric hybrid GS relaxation (type 6)   20 its  0.51 + 0.83 s
+///   classical instead of ext+i interpolation  48 its  0.79 + 2.80 s (wall)
+/// Strength 0.5-0.7 with one aggressive level is as fast as the best and needs ~20 % less
+/// memory and a cheaper setup, which dominates when the matrix changes every step and
+/// warm-started solves take few iterations.
 void set_amg_options(HYPRE_Solver amg) {
   HYPRE_BoomerAMGSetPrintLevel(amg, 0);
   HYPRE_BoomerAMGSetMaxIter(amg, 1);

@@ -3,6 +3,7 @@
 #include "geometry/measures.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <span>
 
 namespace p2f::pfv::detail {
@@ -75,7 +76,9 @@ Throat compute_throat(const std::array<VertexRef, 3>& facet, const Vec3& pa, con
   // bipyramid; equal signs when one centre lies beyond the facet, in which case the throat is
   // the region between the two pyramids and their sectors subtract.
   const Real ha = n.dot(pa - poly[0]), hb = n.dot(pb - poly[0]);
-  const Real sa = ha > 0 ? 1.0 : (ha < 0 ? -1.0 : 0.0), sb = hb > 0 ? 1.0 : (hb < 0 ? -1.0 : 0.0);
+  Real sa = ha > 0 ? 1.0 : (ha < 0 ? -1.0 : 0.0), sb = hb > 0 ? 1.0 : (hb < 0 ? -1.0 : 0.0);
+  const bool unsigned_mode = std::getenv("P2F_UNSIGNED") != nullptr;
+  if (unsigned_mode) { sa = 1.0; sb = -1.0; }
   Real discs = 0, solid = 0, wetted = 0;
   for (int m = 0; m < f.n_spheres; ++m) {
     const Vec3& c = sp.position[static_cast<std::size_t>(f.spheres[static_cast<std::size_t>(m)])];
@@ -92,7 +95,7 @@ Throat compute_throat(const std::array<VertexRef, 3>& facet, const Vec3& pa, con
   }
   t.fluid_area = area - discs;
   t.length = (pa - pb).norm();
-  const Real pore_volume = area * std::abs(ha - hb) / 3.0 - solid;
+  const Real pore_volume = (unsigned_mode ? area * (std::abs(ha) + std::abs(hb)) / 3.0 : area * std::abs(ha - hb) / 3.0) - solid;
   if (!(t.fluid_area > 0) || !(pore_volume > 0) || !(wetted > 0) || !(t.length > 0)) return t;
   t.hydraulic_radius = pore_volume / wetted;
   if (params.wall_radius_correction && f.n_walls > 0) t.hydraulic_radius *= std::pow(2.0, -0.25 * f.n_walls);
