@@ -3,7 +3,6 @@
 #include "geometry/measures.hpp"
 
 #include <cmath>
-#include <cstdlib>
 #include <span>
 
 namespace p2f::pfv::detail {
@@ -72,13 +71,12 @@ Throat compute_throat(const std::array<VertexRef, 3>& facet, const Vec3& pa, con
   const Real area = S.norm();
   if (area == 0) return t;
   const Vec3 n = S / area;
-  // Signed heights of the power centres over the facet plane: opposite signs for the usual
-  // bipyramid; equal signs when one centre lies beyond the facet, in which case the throat is
-  // the region between the two pyramids and their sectors subtract.
-  const Real ha = n.dot(pa - poly[0]), hb = n.dot(pb - poly[0]);
-  Real sa = ha > 0 ? 1.0 : (ha < 0 ? -1.0 : 0.0), sb = hb > 0 ? 1.0 : (hb < 0 ? -1.0 : 0.0);
-  const bool unsigned_mode = std::getenv("P2F_UNSIGNED") != nullptr;
-  if (unsigned_mode) { sa = 1.0; sb = -1.0; }
+  // The throat region is the two pyramids (polygon, pa) and (polygon, pb) added together, as in
+  // the reference implementation, also when a power centre lies beyond the facet (possible in
+  // a regular triangulation next to a large sphere). Taking their difference in that case
+  // (the literal |S.(pa - pb)|/3) moves K of a bi-disperse packing away from the reference
+  // by 1-2 % (measured on the 800 and 5 000 sphere packings of benchmarks/perm).
+  const Real ha = std::abs(n.dot(pa - poly[0])), hb = std::abs(n.dot(pb - poly[0]));
   Real discs = 0, solid = 0, wetted = 0;
   for (int m = 0; m < f.n_spheres; ++m) {
     const Vec3& c = sp.position[static_cast<std::size_t>(f.spheres[static_cast<std::size_t>(m)])];
@@ -88,14 +86,13 @@ Throat compute_throat(const std::array<VertexRef, 3>& facet, const Vec3& pa, con
     const int slot = f.sphere_slot[static_cast<std::size_t>(m)];
     const Vec3& prev = poly[static_cast<std::size_t>((slot + f.n_points - 1) % f.n_points)];
     const Vec3& next = poly[static_cast<std::size_t>((slot + 1) % f.n_points)];
-    const Real omega = std::abs(sa * geometry::solid_angle(c, prev, next, pa) -
-                                sb * geometry::solid_angle(c, prev, next, pb));
+    const Real omega = geometry::solid_angle(c, prev, next, pa) + geometry::solid_angle(c, prev, next, pb);
     solid += omega * r * r * r / 3.0;
     wetted += omega * r * r;
   }
   t.fluid_area = area - discs;
   t.length = (pa - pb).norm();
-  const Real pore_volume = (unsigned_mode ? area * (std::abs(ha) + std::abs(hb)) / 3.0 : area * std::abs(ha - hb) / 3.0) - solid;
+  const Real pore_volume = area * (ha + hb) / 3.0 - solid;
   if (!(t.fluid_area > 0) || !(pore_volume > 0) || !(wetted > 0) || !(t.length > 0)) return t;
   t.hydraulic_radius = pore_volume / wetted;
   if (params.wall_radius_correction && f.n_walls > 0) t.hydraulic_radius *= std::pow(2.0, -0.25 * f.n_walls);

@@ -23,8 +23,9 @@ FacetPolygon facet_polygon(const std::array<triangulation::VertexRef, 3>& facet,
 
 /// Throat between power centres pa and pb through `facet` (MODEL.md section 3):
 /// A_f = |S| - sum of the sphere discs inside the polygon; the throat region is the bipyramid
-/// (polygon, pa, pb), whose pore volume V_t and wetted surface S_t subtract and sum the sphere
-/// sectors at the polygon's sphere corners; R_h = V_t / S_t (times 2^-1/4 per wall vertex
+/// (polygon, pa, pb) (its two pyramids added even when a power centre lies beyond the facet),
+/// whose pore volume V_t and wetted surface S_t subtract and sum the sphere sectors at the
+/// polygon's sphere corners; R_h = V_t / S_t (times 2^-1/4 per wall vertex
 /// when asked), L = |pa - pb|, g = factor A_f R_h^2 / (2 mu L). A throat whose fluid area, pore
 /// volume or wetted surface is not positive is closed (g = 0). cell_a and cell_b are left 0.
 Throat compute_throat(const std::array<triangulation::VertexRef, 3>& facet, const Vec3& pa,
