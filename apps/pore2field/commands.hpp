@@ -33,7 +33,8 @@ struct PermOptions {
   std::string viscosity = "1e-3 Pa*s"; ///< Quantity with units.
   std::string pressure_drop = "1 Pa";  ///< Quantity with units.
   std::string solver = "auto";         ///< auto, cholmod or amg.
-  double tolerance = 1e-12;            ///< Relative residual of the iterative solver.
+  double tolerance = 1e-14;            ///< Relative residual of AMG-CG: 1e-14 keeps the mass
+                                       ///< balance below 1e-10 at 1e5 unknowns (1e-12 gives 1e-8).
   std::string output;                  ///< Results file (.h5) with pressures and fluxes.
   bool json = false;
 };

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   solver.kind = solver_name == "cholmod" ? linalg::SolverKind::cholmod
                 : solver_name == "amg"   ? linalg::SolverKind::amg_cg
                                          : linalg::SolverKind::automatic;
-  solver.relative_tolerance = 1e-12;
+  solver.relative_tolerance = 1e-14;
   pfv::PermeameterParams perm;
   perm.axes = {2};
   clock.restart();

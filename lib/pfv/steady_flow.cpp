@@ -32,7 +32,7 @@ struct SteadyFlow::Impl {
   std::vector<Link> links;
   std::vector<std::vector<std::int32_t>> adjacency;  // links per pore
   std::unique_ptr<linalg::SpdSolver> solver;
-  Real reference_g = 1.0;  // scale of the identity rows
+  Real reference_g = 1.0;  // scale of the identity rows (see solve())
 
   Impl(const triangulation::PoreMesh& m, const PoreGeometry& g, const linalg::SolverParams& p);
   std::vector<std::int32_t> imposed_face(const BoundaryConditions& bc) const;
@@ -65,6 +65,9 @@ SteadyFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
     links.push_back({a, b, t.conductance});
     sum_g += t.conductance;
   }
+  // Identity rows of imposed and isolated pores are scaled like the flow rows (a much smaller
+  // scale leaves the mass balance of AMG-CG unchanged and makes CHOLMOD's pivots look
+  // singular).
   if (!links.empty()) reference_g = sum_g / static_cast<Real>(links.size());
 }
 
