@@ -2,12 +2,15 @@
 # each test case registered with CTest by catch_discover_tests.
 include(Catch)
 
-add_library(p2f_catch_main STATIC catch_main.cpp)
-target_link_libraries(p2f_catch_main PUBLIC Catch2::Catch2)
-p2f_apply_common(p2f_catch_main)
-
-# Source tree paths the tests read (data/, config/, docs/).
+# Source tree paths the tests read (data/, config/, docs/, tests/lsan.supp).
 set(P2F_SOURCE_DIR_DEFINE "P2F_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+
+# Object library, not static: sanitizer_options.cpp defines symbols nothing references, which
+# a static archive would drop.
+add_library(p2f_catch_main OBJECT catch_main.cpp sanitizer_options.cpp)
+target_link_libraries(p2f_catch_main PUBLIC Catch2::Catch2)
+target_compile_definitions(p2f_catch_main PRIVATE ${P2F_SOURCE_DIR_DEFINE})
+p2f_apply_common(p2f_catch_main)
 
 # p2f_add_test_suite(<name> SOURCES ... DEPS ...)
 function(p2f_add_test_suite name)

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   bench::DensePackingParams dp;
   dp.n = n;
   dp.seed = seed;
+  // Relaxing overlaps to 1e-3 of the radius costs minutes beyond 50 000 spheres; 1e-2 (the
+  // order of a DEM packing's overlaps at sigma / E ~ 1e-3) keeps generation to a few minutes.
+  dp.max_overlap = n >= 50000 ? 1e-2 : 1e-3;
   if (kind == "bi") {
     psd.kind = particles::PsdKind::bidisperse;
     psd.fine_mass_ratio = 0.3;

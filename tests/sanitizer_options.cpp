@@ -1,4 +1,5 @@
-// Sanitizer set-up of the linalg test executable; compiled to nothing without AddressSanitizer.
+// Sanitizer set-up of every test executable (linked through p2f_catch_main); compiled to
+// nothing without AddressSanitizer.
 //
 // Open MPI, which hypre needs, keeps allocations from MPI_Init to exit in its libraries and in
 // the MCA plugins it dlopens. Two consequences, both handled here and nowhere else:
