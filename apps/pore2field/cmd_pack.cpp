@@ -26,7 +26,8 @@ int pack(const PackOptions& o, const Context& ctx) {
   // The generator's first stage. Growth and lubrication (docs/MODEL.md section 2) compact the
   // cloud to the target porosity; until they exist the loose cloud is what `pack` produces, and
   // the output says so.
-  particles::Packing packing = particles::make_loose_cloud(sc.psd, sc.cloud);
+  Progress progress("loose cloud", sc.cloud.n, "spheres", ctx.verbosity.progress_style());
+  particles::Packing packing = particles::make_loose_cloud(sc.psd, sc.cloud, &progress);
   spdlog::warn("pack: growth-and-lubrication compaction is not available yet; writing the loose "
                "cloud (porosity {})", sc.cloud.porosity);
   io::write_packing(out, packing, meta);

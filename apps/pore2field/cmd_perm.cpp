@@ -124,7 +124,9 @@ int perm(const PermOptions& o, const Context& ctx) {
   const particles::Packing packing = io::read_packing_any(o.packing);
   const double read_s = clock.seconds();
   spdlog::debug("perm: read {} spheres in {:.3f} s", packing.spheres.n(), read_s);
-  const pfv::PermeabilityReport r = pfv::measure_permeability(packing, flow, permeameter, solver);
+  Progress progress("perm", 2 + static_cast<std::int64_t>(permeameter.axes.size()), "phases",
+                    o.json ? ProgressStyle::none : ctx.verbosity.progress_style());
+  const pfv::PermeabilityReport r = pfv::measure_permeability(packing, flow, permeameter, solver, &progress);
   for (const auto& a : r.axes) {
     if (a.flow.n_isolated_cells > 0)
       spdlog::warn("perm: axis {}: {} cells ({:.3e} m^3 of void) have no path to an imposed pressure and "

@@ -33,7 +33,8 @@ int run_scenario(const RunOptions& o, const Context& ctx) {
 
   Stopwatch clock;
   spdlog::info("stage 1/1: loose cloud of {} spheres at porosity {}", sc.cloud.n, sc.cloud.porosity);
-  const particles::Packing packing = particles::make_loose_cloud(sc.psd, sc.cloud);
+  Progress progress("loose cloud", sc.cloud.n, "spheres", ctx.verbosity.progress_style());
+  const particles::Packing packing = particles::make_loose_cloud(sc.psd, sc.cloud, &progress);
   spdlog::info("loose cloud placed in {:.2f} s", clock.seconds());
 
   const std::string packing_h5 = output_path(sc.output, "_packing.h5");

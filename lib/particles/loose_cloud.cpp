@@ -76,7 +76,7 @@ class PlacementGrid {
 
 }  // namespace
 
-Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params) {
+Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params, Progress* progress) {
   psd.validate();
   params.validate();
   std::mt19937_64 rng(params.seed);
@@ -118,6 +118,7 @@ Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params) {
       grid.insert(c, r, s.add(c, r));
       placed = true;
     }
+    if (progress && s.n() % 1024 == 0) progress->update(static_cast<std::int64_t>(s.n()));
     if (!placed)
       throw RunError(fmt::format(
           "cloud: could not place sphere {} of {} (d = {:.4g} m) without overlap after {} random "
@@ -125,6 +126,7 @@ Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params) {
           "solid fraction of 0.38: use a porosity of 0.7 or more)",
           s.n() + 1, diameters.size(), d, max_attempts, params.porosity));
   }
+  if (progress) progress->finish();
   // Shuffle the order so that ids do not encode size.
   std::vector<std::size_t> order(s.n());
   std::iota(order.begin(), order.end(), 0);

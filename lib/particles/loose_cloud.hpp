@@ -5,6 +5,8 @@
 #include "particles/packing.hpp"
 #include "particles/psd.hpp"
 
+#include "core/progress.hpp"
+
 #include <cstdint>
 
 namespace p2f::particles {
@@ -27,7 +29,8 @@ struct LooseCloudParams {
 /// aspect whose volume gives the requested porosity, without overlaps and fully inside the box
 /// (random sequential addition, largest first, with a uniform grid sized by the smallest sphere
 /// and multi-cell stamping of the large ones). Throws RunError if a sphere cannot be placed after
-/// many attempts (porosity too low for random placement).
-Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params);
+/// many attempts (porosity too low for random placement). `progress`, when given, is told the
+/// number of spheres placed.
+Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params, Progress* progress = nullptr);
 
 }  // namespace p2f::particles

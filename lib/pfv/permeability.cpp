@@ -86,7 +86,7 @@ AxisPermeability permeability_from_flow(FlowSolution flow, int axis, const Box& 
 
 PermeabilityReport measure_permeability(const particles::Packing& packing, const FlowParams& flow,
                                         const PermeameterParams& permeameter,
-                                        const linalg::SolverParams& solver) {
+                                        const linalg::SolverParams& solver, Progress* progress) {
   flow.validate();
   permeameter.validate();
   solver.validate();
@@ -94,6 +94,7 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
   Stopwatch clock;
   r.mesh = triangulation::triangulate(packing);
   r.times.add("triangulate", clock.seconds());
+  if (progress) progress->update(1);
   clock.restart();
   r.geometry = compute_pore_geometry(r.mesh, packing.spheres, flow);
   r.measures = measure_packing(packing);
@@ -103,6 +104,7 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
   r.n_cells = static_cast<std::int64_t>(r.mesh.n_cells());
   r.n_throats = static_cast<std::int64_t>(r.geometry.throats.size());
   r.geometry_summary = r.geometry.summary();
+  if (progress) progress->update(2);
 
   SteadyFlow steady(r.mesh, r.geometry, solver);
   r.n_pores = steady.n_pores();
@@ -114,7 +116,9 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
     r.times.add("solve", f.solver.solve_s);
     r.times.add("fluxes", f.flux_s);
     r.axes.push_back(permeability_from_flow(std::move(f), axis, packing.box, flow, permeameter, r.measures));
+    if (progress) progress->update(2 + static_cast<std::int64_t>(r.axes.size()));
   }
+  if (progress) progress->finish();
   return r;
 }
 

@@ -4,6 +4,7 @@
 
 #include "linalg/spd_solver.hpp"
 #include "particles/packing.hpp"
+#include "core/progress.hpp"
 #include "core/timer.hpp"
 #include "pfv/steady_flow.hpp"
 
@@ -92,9 +93,10 @@ struct PermeabilityReport {
 };
 
 /// The whole permeameter: triangulation, pore geometry, one pressure solve per axis (one mesh,
-/// one sparsity pattern, one symbolic analysis), K, K*, estimates, timings.
+/// one sparsity pattern, one symbolic analysis), K, K*, estimates, timings. `progress`, when
+/// given, counts the phases: triangulation, geometry, then one solve per axis (2 + axes).
 PermeabilityReport measure_permeability(const particles::Packing& packing, const FlowParams& flow,
                                         const PermeameterParams& permeameter,
-                                        const linalg::SolverParams& solver);
+                                        const linalg::SolverParams& solver, Progress* progress = nullptr);
 
 }  // namespace p2f::pfv

@@ -129,6 +129,15 @@ case "$case_name" in
     printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n3 3 x 0.5\n' > s.txt
     run_p2f 2 perm s.txt
     contains "s.txt:3:5" ;;
+  progress_bar_on_terminal)
+    small_case
+    # `script` gives the program a terminal: the bar (with rate and ETA) is drawn there.
+    out=$(script -qec "$bin run small.yaml" /dev/null 2>&1) || fail "run under a terminal failed: $out"
+    contains "loose cloud ["; contains "spheres/s"; contains "ETA" ;;
+  progress_lines_without_terminal)
+    small_case
+    run_p2f 0 run small.yaml
+    contains "loose cloud: done" ;;
   quiet_hides_progress)
     small_case
     run_p2f 0 -q run small.yaml
