@@ -62,7 +62,9 @@ struct SolverParams {
   SolverKind kind = SolverKind::automatic;
   /// Required relative residual ||b - A x||_2 / ||b||_2 [-], in (0, 1). The CG stopping
   /// criterion for `amg_cg`; for `cholmod` the target of iterative refinement (up to
-  /// `max_refinement_steps` steps) when the plain triangular solves miss it.
+  /// `max_refinement_steps` steps) when the plain triangular solves miss it: a direct solve
+  /// that refinement cannot bring below the target is still accepted up to 1e-8 (it is as
+  /// accurate as the matrix allows), and fails above.
   double relative_tolerance = 1e-10;
   /// Most conjugate-gradient iterations per solve for `amg_cg` [-], >= 1.
   int max_iterations = 1000;

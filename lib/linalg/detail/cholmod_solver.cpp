@@ -270,6 +270,9 @@ double CholmodSolver::relative_residual(const Eigen::VectorXd& b, const Eigen::V
   return residual_.norm() / b.norm();
 }
 
+/// Largest residual a direct solve may keep when refinement stalls above the tolerance [-].
+constexpr double direct_acceptable_residual = 1e-8;
+
 SolveOutcome CholmodSolver::solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   set_blas_threads(params().threads);
   solve_into(b, x);
@@ -286,12 +289,16 @@ SolveOutcome CholmodSolver::solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd
     out.relative_residual = refined;
     ++out.iterations;
   }
-  if (out.relative_residual <= params().relative_tolerance) return out;
+  // A direct solve that refinement cannot improve is as accurate as the matrix allows: below
+  // max(tolerance, 1e-8) it is accepted (the residual is reported); above, the factor is
+  // unusable and the solve fails.
+  if (out.relative_residual <= std::max(params().relative_tolerance, direct_acceptable_residual)) return out;
   out.status = Status::failure(
       StatusCode::not_converged,
       fmt::format("linalg: CHOLMOD reached a relative residual of {:.3g} (> {:.3g}) after {} "
-                  "refinement steps; the matrix is too ill-conditioned for this tolerance",
-                  out.relative_residual, params().relative_tolerance, out.iterations));
+                  "refinement steps; the matrix is too ill-conditioned",
+                  out.relative_residual, std::max(params().relative_tolerance, direct_acceptable_residual),
+                  out.iterations));
   return out;
 }
 

@@ -192,3 +192,16 @@ TEST_CASE("linalg: invalid parameters are refused with the key and the rule", "[
   CHECK_THROWS_WITH(solver_kind_from_string("lu"),
                     "linear_solver.kind = lu (must be one of automatic, cholmod, amg_cg)");
 }
+
+TEST_CASE("linalg: a direct solve below an unreachable tolerance is accepted with its residual",
+          "[linalg]") {
+  const SparseMatrix A = grid_laplacian(8, 8, 8);
+  SolverParams p;
+  p.kind = SolverKind::cholmod;
+  p.relative_tolerance = 1e-18;  // below round-off: refinement stalls before it
+  auto solver = SpdSolver::create(p, A.rows());
+  const Status s = factorise_then_solve(*solver, A, Eigen::VectorXd::Ones(A.rows()));
+  INFO(s.message);
+  CHECK(s.ok());
+  CHECK(solver->report().relative_residual < 1e-12);
+}
