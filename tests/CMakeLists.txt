@@ -23,45 +23,15 @@ function(p2f_add_test_suite name)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
-file(GLOB _core_tests CONFIGURE_DEPENDS unit/core/*.cpp)
-if(_core_tests)
-  p2f_add_test_suite(core SOURCES ${_core_tests} DEPS p2f::core)
-endif()
-
-file(GLOB _geometry_tests CONFIGURE_DEPENDS unit/geometry/*.cpp)
-if(_geometry_tests)
-  p2f_add_test_suite(geometry SOURCES ${_geometry_tests} DEPS p2f::geometry)
-endif()
-
-file(GLOB _linalg_tests CONFIGURE_DEPENDS unit/linalg/*.cpp)
-if(_linalg_tests)
-  p2f_add_test_suite(linalg SOURCES ${_linalg_tests} DEPS p2f::linalg)
-endif()
-
-file(GLOB _particles_tests CONFIGURE_DEPENDS unit/particles/*.cpp)
-if(_particles_tests)
-  p2f_add_test_suite(particles SOURCES ${_particles_tests} DEPS p2f::particles)
-endif()
-
-file(GLOB _triangulation_tests CONFIGURE_DEPENDS unit/triangulation/*.cpp)
-if(_triangulation_tests)
-  p2f_add_test_suite(triangulation SOURCES ${_triangulation_tests} DEPS p2f::triangulation)
-endif()
-
-file(GLOB _pfv_tests CONFIGURE_DEPENDS unit/pfv/*.cpp)
-if(_pfv_tests)
-  p2f_add_test_suite(pfv SOURCES ${_pfv_tests} DEPS p2f::pfv)
-endif()
-
-file(GLOB _config_tests CONFIGURE_DEPENDS unit/config/*.cpp)
-if(_config_tests)
-  p2f_add_test_suite(config SOURCES ${_config_tests} DEPS p2f::config)
-endif()
-
-file(GLOB _io_tests CONFIGURE_DEPENDS unit/io/*.cpp)
-if(_io_tests)
-  p2f_add_test_suite(io SOURCES ${_io_tests} DEPS p2f::io hdf5::hdf5)
-endif()
+# One suite per module, from tests/unit/<module>/*.cpp. The io tests also probe files with
+# the HDF5 C API directly, independently of the code under test.
+set(_extra_deps_io hdf5::hdf5)
+foreach(_module IN ITEMS core geometry linalg particles triangulation pfv config io)
+  file(GLOB _tests CONFIGURE_DEPENDS unit/${_module}/*.cpp)
+  if(_tests)
+    p2f_add_test_suite(${_module} SOURCES ${_tests} DEPS p2f::${_module} ${_extra_deps_${_module}})
+  endif()
+endforeach()
 
 # End-to-end tests of the command-line program (exit codes, messages, outputs).
 add_subdirectory(cli)
