@@ -8,6 +8,7 @@
 #include "pfv/permeability.hpp"
 
 #include <fmt/format.h>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -38,6 +39,9 @@ linalg::SolverKind parse_solver(const std::string& s) {
 }
 
 constexpr const char* axis_name[3] = {"x", "y", "z"};
+
+/// Largest system `--solver auto` gives to CHOLMOD in `perm` [unknowns].
+constexpr std::int64_t perm_direct_max_unknowns = 50000;
 
 std::string text_report(const PermOptions& o, const pfv::PermeabilityReport& r, double read_s) {
   const auto& m = r.measures;
@@ -118,8 +122,13 @@ int perm(const PermOptions& o, const Context& ctx) {
   linalg::SolverParams solver;
   solver.kind = parse_solver(o.solver);
   solver.relative_tolerance = o.tolerance;
+  // A permeameter solves each mesh one to three times: beyond ~50 000 unknowns (~8 000
+  // spheres) one AMG-CG setup and solve is cheaper than a Cholesky factorisation
+  // (docs/permeability.md), unlike the coupled loop, which reuses a factor for many steps.
+  solver.direct_max_unknowns = perm_direct_max_unknowns;
   solver.validate();
 
+  if (!o.output.empty()) add_log_file(std::filesystem::path(o.output).replace_extension(".log").string());
   Stopwatch clock;
   const particles::Packing packing = io::read_packing_any(o.packing);
   const double read_s = clock.seconds();
@@ -134,7 +143,13 @@ int perm(const PermOptions& o, const Context& ctx) {
     if (a.mass_balance > 1e-8)
       spdlog::warn("perm: axis {}: mass balance {:.2e}; tighten --tolerance", axis_name[a.axis], a.mass_balance);
   }
-  if (!o.output.empty()) write_permeability_output(o.output, packing, r, ctx);
+  if (!o.output.empty()) {
+    const std::string options = fmt::format(
+        "perm:\n  packing: \"{}\"\n  axis: {}\n  viscosity: {:.17g}\n  pressure_drop: {:.17g}\n"
+        "  solver: {}\n  tolerance: {:.17g}\n",
+        o.packing, o.axis, flow.viscosity, permeameter.pressure_drop, o.solver, o.tolerance);
+    write_permeability_output(o.output, packing, r, options, ctx);
+  }
   if (o.json) fmt::print("{}\n", json_report(o, r, read_s).dump(2));
   else fmt::print("{}", text_report(o, r, read_s));
   return 0;

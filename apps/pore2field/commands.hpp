@@ -33,8 +33,9 @@ struct PermOptions {
   std::string viscosity = "1e-3 Pa*s"; ///< Quantity with units.
   std::string pressure_drop = "1 Pa";  ///< Quantity with units.
   std::string solver = "auto";         ///< auto, cholmod or amg.
-  double tolerance = 1e-14;            ///< Relative residual of AMG-CG: 1e-14 keeps the mass
-                                       ///< balance below 1e-10 at 1e5 unknowns (1e-12 gives 1e-8).
+  double tolerance = 1e-13;            ///< Relative residual of AMG-CG: 1e-13 keeps the mass
+                                       ///< balance near 1e-10 at 1e5 unknowns (1e-12: 1e-8 to
+                                       ///< 3e-10; 1e-14 is below what CG reaches in double).
   std::string output;                  ///< Results file (.h5) with pressures and fluxes.
   bool json = false;
 };

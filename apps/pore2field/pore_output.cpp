@@ -65,9 +65,11 @@ io::PoreFrame pore_frame(const particles::Packing& packing, const pfv::Permeabil
 }
 
 void write_permeability_output(const std::string& path, const particles::Packing& packing,
-                               const pfv::PermeabilityReport& r, const Context& ctx) {
+                               const pfv::PermeabilityReport& r, const std::string& options_yaml,
+                               const Context& ctx) {
   io::FileMetadata meta;
   meta.provenance = Provenance::current(ctx.argc, ctx.argv);
+  meta.resolved_config = options_yaml;
   io::ResultsWriter w(path, meta);
   const io::PoreFrame frame = pore_frame(packing, r);
   w.write_frame(0.0, 0, packing.spheres, {}, &frame);

@@ -17,7 +17,9 @@ io::PoreFrame pore_frame(const particles::Packing& packing, const pfv::Permeabil
 
 /// Writes one frame (spheres; pores with pressure per axis, void volume, isolated flag;
 /// throats with conductance and flux per axis) to `path` and its .xdmf.
+/// `options_yaml` (the resolved options of the command) is stored as the file's configuration.
 void write_permeability_output(const std::string& path, const particles::Packing& packing,
-                               const pfv::PermeabilityReport& r, const Context& ctx);
+                               const pfv::PermeabilityReport& r, const std::string& options_yaml,
+                               const Context& ctx);
 
 }  // namespace p2f::app

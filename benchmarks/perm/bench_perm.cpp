@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 using namespace p2f;
@@ -45,16 +46,27 @@ int main(int argc, char** argv) {
     psd.kind = particles::PsdKind::monodisperse;
     dp.target_porosity = 0.38;
   }
+  // An existing packing file is read instead of generated again (generation takes minutes at
+  // 200 000 spheres); generate_s is then 0.
   Stopwatch clock;
-  const bench::DensePacking dense = bench::make_dense_packing(psd, dp);
-  const double generate_s = clock.seconds();
-  if (argc > 5) io::write_packing_text(argv[5], dense.packing);
+  bench::DensePacking dense;
+  double generate_s = 0;
+  if (argc > 5 && std::filesystem::exists(argv[5])) {
+    dense.packing = io::read_packing_text(argv[5]);
+    dense.porosity = particles::porosity(dense.packing);
+    dense.worst_overlap = -1;  // not measured for a packing read back
+  } else {
+    dense = bench::make_dense_packing(psd, dp);
+    generate_s = clock.seconds();
+    if (argc > 5) io::write_packing_text(argv[5], dense.packing);
+  }
 
   linalg::SolverParams solver;
   solver.kind = solver_name == "cholmod" ? linalg::SolverKind::cholmod
                 : solver_name == "amg"   ? linalg::SolverKind::amg_cg
                                          : linalg::SolverKind::automatic;
-  solver.relative_tolerance = 1e-14;
+  solver.relative_tolerance = 1e-13;
+  solver.direct_max_unknowns = 50000;  // as `pore2field perm`
   pfv::PermeameterParams perm;
   perm.axes = {2};
   clock.restart();

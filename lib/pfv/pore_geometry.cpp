@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -134,6 +135,28 @@ CellIndex find_root(std::vector<CellIndex>& parent, CellIndex k) {
   return k;
 }
 
+/// Merges the two cells of every throat whose conductance exceeds short_circuit_ratio x the
+/// median conductance. Such throats (power centres nearly coincident while the pyramids stay
+/// large, next to large spheres) carry a pressure drop ~1/ratio of a typical one: merging
+/// them changes K by far less than that and removes the decades of conductance that make the
+/// pressure system ill-conditioned.
+void merge_short_circuits(PoreGeometry& g, std::vector<CellIndex>& parent) {
+  std::vector<Real> positive;
+  for (const Throat& t : g.throats)
+    if (t.conductance > 0) positive.push_back(t.conductance);
+  if (positive.empty()) return;
+  std::nth_element(positive.begin(), positive.begin() + static_cast<std::ptrdiff_t>(positive.size() / 2),
+                   positive.end());
+  const Real bound = short_circuit_ratio * positive[positive.size() / 2];
+  for (Throat& t : g.throats) {
+    if (!(t.conductance > bound)) continue;
+    t.merged = true;
+    ++g.n_merged_throats;
+    ++g.n_short_circuits;
+    parent[static_cast<std::size_t>(find_root(parent, t.cell_b))] = find_root(parent, t.cell_a);
+  }
+}
+
 }  // namespace
 
 void FlowParams::validate() const {
@@ -144,9 +167,11 @@ void FlowParams::validate() const {
 }
 
 std::string PoreGeometry::summary() const {
-  return fmt::format("{} cells, {} throats ({} merged for coincident power centres, {} blocked by "
-                     "overlaps), {} cells with negative void volume",
-                     power_centre.size(), throats.size(), n_merged_throats, n_blocked_throats, n_negative_void);
+  return fmt::format("{} cells, {} throats ({} merged: {} for coincident power centres, {} short "
+                     "circuits above {:g} x the median conductance; {} blocked by overlaps), {} cells "
+                     "with negative void volume",
+                     power_centre.size(), throats.size(), n_merged_throats, n_merged_throats - n_short_circuits,
+                     n_short_circuits, short_circuit_ratio, n_blocked_throats, n_negative_void);
 }
 
 PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::ParticleSet& sp,
@@ -190,6 +215,7 @@ PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::Partic
       Throat t;
       if ((pa - pb).norm() <= merge_length) {
         t = Throat{};
+        t.merged = true;
         ++g.n_merged_throats;
         parent[static_cast<std::size_t>(find_root(parent, j))] = find_root(parent, static_cast<CellIndex>(k));
       } else {
@@ -201,6 +227,7 @@ PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::Partic
       g.throats.push_back(t);
     }
   }
+  merge_short_circuits(g, parent);
   g.pore_of_cell.resize(n);
   for (std::size_t k = 0; k < n; ++k) g.pore_of_cell[k] = find_root(parent, static_cast<CellIndex>(k));
   return g;

@@ -31,7 +31,12 @@ struct Throat {
   Real length = 0;                   ///< L = distance between the two power centres [m].
   Real conductance = 0;              ///< g = A_f R_h^2 / (2 mu L) x factor [m^3/(Pa s)].
   std::int8_t n_wall_vertices = 0;   ///< Walls among the facet's three vertices.
+  bool merged = false;               ///< Its two cells form one pore (see PoreGeometry).
 };
+
+/// Throats conducting more than this multiple of the median conductance merge their cells
+/// (short circuits; see PoreGeometry::n_short_circuits).
+inline constexpr Real short_circuit_ratio = 1e6;
 
 /// Geometry of every cell and throat of a mesh.
 struct PoreGeometry {
@@ -41,9 +46,14 @@ struct PoreGeometry {
   std::vector<Real> wetted_area;   ///< Per cell, sphere surface inside the cell [m^2].
   std::vector<Throat> throats;
   /// Cells merged with a neighbour because their power centres coincide (co-spherical
-  /// configurations such as lattices): group[k] is the representative of cell k's pore.
+  /// configurations such as lattices) or because the throat between them is a short circuit:
+  /// pore_of_cell[k] is the representative of cell k's pore.
   std::vector<CellIndex> pore_of_cell;
-  std::int64_t n_merged_throats = 0;   ///< Throats of zero length, merged.
+  std::int64_t n_merged_throats = 0;   ///< Throats whose two cells were merged (all causes).
+  /// Of those, throats with conductance > short_circuit_ratio x the median: their pressure
+  /// drop is ~1e-6 of a typical one, and keeping them would spread the conductances over
+  /// more decades than the solvers resolve well.
+  std::int64_t n_short_circuits = 0;
   std::int64_t n_blocked_throats = 0;  ///< Throats closed by overlapping discs (A_f <= 0).
   std::int64_t n_negative_void = 0;    ///< Cells whose sectors exceed their volume.
 

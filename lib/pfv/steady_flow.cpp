@@ -6,6 +6,7 @@
 #include <Eigen/SparseCore>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 
@@ -55,7 +56,6 @@ SteadyFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
   pore_walls.assign(static_cast<std::size_t>(next), 0);
   for (std::size_t k = 0; k < n; ++k) pore_walls[static_cast<std::size_t>(pore_of_cell[k])] |= m.cell_walls[k];
   adjacency.resize(static_cast<std::size_t>(next));
-  Real sum_g = 0;
   for (const Throat& t : g.throats) {
     const std::int32_t a = pore_of_cell[static_cast<std::size_t>(t.cell_a)];
     const std::int32_t b = pore_of_cell[static_cast<std::size_t>(t.cell_b)];
@@ -63,12 +63,17 @@ SteadyFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
     adjacency[static_cast<std::size_t>(a)].push_back(static_cast<std::int32_t>(links.size()));
     adjacency[static_cast<std::size_t>(b)].push_back(static_cast<std::int32_t>(links.size()));
     links.push_back({a, b, t.conductance});
-    sum_g += t.conductance;
   }
-  // Identity rows of imposed and isolated pores are scaled like the flow rows (a much smaller
-  // scale leaves the mass balance of AMG-CG unchanged and makes CHOLMOD's pivots look
-  // singular).
-  if (!links.empty()) reference_g = sum_g / static_cast<Real>(links.size());
+  // Identity rows of imposed and isolated pores are scaled by the median conductance, like a
+  // typical flow row: the mean would be dominated by a few huge throats, and the identity
+  // rows would then dominate ||b||, so that an iterative solver's relative residual would say
+  // little about the flow rows, i.e. the mass balance.
+  if (!links.empty()) {
+    std::vector<Real> gs(links.size());
+    for (std::size_t l = 0; l < links.size(); ++l) gs[l] = links[l].g;
+    std::nth_element(gs.begin(), gs.begin() + static_cast<std::ptrdiff_t>(gs.size() / 2), gs.end());
+    reference_g = gs[gs.size() / 2];
+  }
 }
 
 /// For each pore, the face whose pressure it takes, or not_imposed.

@@ -115,8 +115,9 @@ case "$case_name" in
     /usr/bin/python3 -c "import json,sys; d=json.loads(sys.argv[1]); assert d['axes'][0]['K'] > 0, d; assert d['axes'][0]['mass_balance'] < 1e-10, d" "$out" \
       || fail "perm --json output is not the expected JSON: $out"
     [ -s perm.h5 ] && [ -s perm.xdmf ] || fail "perm -o did not write perm.h5 and perm.xdmf"
+    [ -s perm.log ] || fail "perm -o did not write its log beside the output"
     run_p2f 0 info perm.h5
-    contains "pressure_z" ;;
+    contains "pressure_z"; contains "flux_z"; contains "conductance" ;;
   perm_rejects_bad_options)
     printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n' > s.txt
     run_p2f 2 perm s.txt --viscosity "3 kg"
