@@ -26,6 +26,9 @@ p2f_require(CLI11_FOUND libcli11-dev)
 find_package(nlohmann_json 3 QUIET)
 p2f_require(nlohmann_json_FOUND nlohmann-json3-dev)
 
+find_package(OpenMP QUIET COMPONENTS CXX)
+p2f_require(OpenMP_CXX_FOUND "the compiler's OpenMP runtime (libgomp, with gcc)")
+
 find_package(HDF5 QUIET COMPONENTS C)
 p2f_require(HDF5_FOUND libhdf5-dev)
 

@@ -1,3 +1,4 @@
 p2f_add_module(pfv
   SOURCES pore_geometry.cpp detail/throat.cpp steady_flow.cpp permeability.cpp
-  DEPS p2f::triangulation p2f::geometry p2f::linalg)
+  DEPS p2f::triangulation p2f::geometry p2f::linalg
+  PRIVATE_DEPS OpenMP::OpenMP_CXX)

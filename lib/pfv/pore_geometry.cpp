@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <numeric>
 
 namespace p2f::pfv {
@@ -183,48 +184,75 @@ PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::Partic
   g.volume.resize(n);
   g.void_volume.resize(n);
   g.wetted_area.resize(n);
+  // Cells and throats are independent: computed in parallel (OpenMP), each written to its own
+  // slot, so the result does not depend on the number of threads. The first exception thrown
+  // inside a parallel loop is kept and rethrown after it.
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
-    const Split s = split(mesh.cell_vertices[k]);
-    check_wall_axes(s, static_cast<CellIndex>(k));
-    g.power_centre[k] = cell_power_centre(s, sp, mesh.box, static_cast<CellIndex>(k));
-    g.volume[k] = cell_volume(s, sp, mesh.box);
-    Real solid = 0, wetted = 0;
-    for (int m = 0; m < s.n_spheres; ++m) {
-      const Real r = sp.radius[static_cast<std::size_t>(s.spheres[static_cast<std::size_t>(m)])];
-      const Real omega = cell_solid_angle(s, m, sp, mesh.box);
-      solid += omega * r * r * r / 3.0;
-      wetted += omega * r * r;
+    try {
+      const Split s = split(mesh.cell_vertices[k]);
+      check_wall_axes(s, static_cast<CellIndex>(k));
+      g.power_centre[k] = cell_power_centre(s, sp, mesh.box, static_cast<CellIndex>(k));
+      g.volume[k] = cell_volume(s, sp, mesh.box);
+      Real solid = 0, wetted = 0;
+      for (int m = 0; m < s.n_spheres; ++m) {
+        const Real r = sp.radius[static_cast<std::size_t>(s.spheres[static_cast<std::size_t>(m)])];
+        const Real omega = cell_solid_angle(s, m, sp, mesh.box);
+        solid += omega * r * r * r / 3.0;
+        wetted += omega * r * r;
+      }
+      g.void_volume[k] = g.volume[k] - solid;
+      g.wetted_area[k] = wetted;
+    } catch (...) {
+#pragma omp critical(p2f_pore_geometry_failure)
+      if (!failure) failure = std::current_exception();
     }
-    g.void_volume[k] = g.volume[k] - solid;
-    g.wetted_area[k] = wetted;
-    if (g.void_volume[k] < 0) ++g.n_negative_void;
   }
+  if (failure) std::rethrow_exception(failure);
+  for (std::size_t k = 0; k < n; ++k) g.n_negative_void += g.void_volume[k] < 0 ? 1 : 0;
 
-  std::vector<CellIndex> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  const Real merge_length = 1e-9 * mesh.box.size().maxCoeff();
-  for (std::size_t k = 0; k < n; ++k) {
+  // Throat list in a fixed order (cell, slot), then their geometry in parallel.
+  std::vector<std::int8_t> slot_of;  // facet (cell_a, slot): the slot of the opposite vertex
+  for (std::size_t k = 0; k < n; ++k)
     for (int i = 0; i < 4; ++i) {
       const CellIndex j = mesh.cell_neighbours[k][static_cast<std::size_t>(i)];
       if (j == triangulation::no_cell || j < static_cast<CellIndex>(k)) continue;
-      std::array<VertexRef, 3> facet{};
-      for (int m = 0, q = 0; m < 4; ++m)
-        if (m != i) facet[static_cast<std::size_t>(q++)] = mesh.cell_vertices[k][static_cast<std::size_t>(m)];
-      const Vec3& pa = g.power_centre[k];
-      const Vec3& pb = g.power_centre[static_cast<std::size_t>(j)];
       Throat t;
-      if ((pa - pb).norm() <= merge_length) {
-        t = Throat{};
-        t.merged = true;
-        ++g.n_merged_throats;
-        parent[static_cast<std::size_t>(find_root(parent, j))] = find_root(parent, static_cast<CellIndex>(k));
-      } else {
-        t = detail::compute_throat(facet, pa, pb, sp, mesh.box, params);
-        if (t.conductance == 0) ++g.n_blocked_throats;
-      }
       t.cell_a = static_cast<CellIndex>(k);
       t.cell_b = j;
       g.throats.push_back(t);
+      slot_of.push_back(static_cast<std::int8_t>(i));
+    }
+  const Real merge_length = 1e-9 * mesh.box.size().maxCoeff();
+#pragma omp parallel for schedule(static)
+  for (std::size_t t = 0; t < g.throats.size(); ++t) {
+    Throat& th = g.throats[t];
+    const auto k = static_cast<std::size_t>(th.cell_a);
+    const int slot = slot_of[t];
+    std::array<VertexRef, 3> facet{};
+    for (int m = 0, q = 0; m < 4; ++m)
+      if (m != slot) facet[static_cast<std::size_t>(q++)] = mesh.cell_vertices[k][static_cast<std::size_t>(m)];
+    const Vec3& pa = g.power_centre[k];
+    const Vec3& pb = g.power_centre[static_cast<std::size_t>(th.cell_b)];
+    const CellIndex a = th.cell_a, b = th.cell_b;
+    if ((pa - pb).norm() <= merge_length) {
+      th = Throat{};
+      th.merged = true;
+    } else {
+      th = detail::compute_throat(facet, pa, pb, sp, mesh.box, params);
+    }
+    th.cell_a = a;
+    th.cell_b = b;
+  }
+  std::vector<CellIndex> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const Throat& th : g.throats) {
+    if (th.merged) {
+      ++g.n_merged_throats;
+      parent[static_cast<std::size_t>(find_root(parent, th.cell_b))] = find_root(parent, th.cell_a);
+    } else if (th.conductance == 0) {
+      ++g.n_blocked_throats;
     }
   }
   merge_short_circuits(g, parent);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <deque>
 
 namespace p2f::pfv {
@@ -34,6 +35,11 @@ struct SteadyFlow::Impl {
   std::vector<std::vector<std::int32_t>> adjacency;  // links per pore
   std::unique_ptr<linalg::SpdSolver> solver;
   Real reference_g = 1.0;  // scale of the identity rows (see solve())
+  linalg::SparseMatrix matrix;                     // pattern fixed per mesh, values per solve
+  std::vector<std::array<Eigen::Index, 4>> link_slots;  // value index of (a,a) (b,b) (a,b) (b,a)
+  std::vector<Eigen::Index> diagonal_slot;          // value index of (q,q)
+
+  void build_pattern();
 
   Impl(const triangulation::PoreMesh& m, const PoreGeometry& g, const linalg::SolverParams& p);
   std::vector<std::int32_t> imposed_face(const BoundaryConditions& bc) const;
@@ -116,9 +122,40 @@ std::vector<std::uint8_t> SteadyFlow::Impl::connected(const std::vector<std::int
   return seen;
 }
 
+void SteadyFlow::Impl::build_pattern() {
+  const auto P = static_cast<Eigen::Index>(pore_walls.size());
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(4 * links.size() + pore_walls.size());
+  for (const Link& l : links) {
+    entries.emplace_back(l.a, l.b, 0.0);
+    entries.emplace_back(l.b, l.a, 0.0);
+    entries.emplace_back(l.a, l.a, 0.0);
+    entries.emplace_back(l.b, l.b, 0.0);
+  }
+  for (Eigen::Index q = 0; q < P; ++q) entries.emplace_back(q, q, 0.0);
+  matrix.resize(P, P);
+  matrix.setFromTriplets(entries.begin(), entries.end());
+  matrix.makeCompressed();
+  // Index of entry (row, col) in the compressed column `col` (rows sorted).
+  auto slot = [this](Eigen::Index row, Eigen::Index col) {
+    const int* first = matrix.innerIndexPtr() + matrix.outerIndexPtr()[col];
+    const int* last = matrix.innerIndexPtr() + matrix.outerIndexPtr()[col + 1];
+    return static_cast<Eigen::Index>(std::lower_bound(first, last, static_cast<int>(row)) - matrix.innerIndexPtr());
+  };
+  link_slots.resize(links.size());
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const Link& l = links[i];
+    link_slots[i] = {slot(l.a, l.a), slot(l.b, l.b), slot(l.a, l.b), slot(l.b, l.a)};
+  }
+  diagonal_slot.resize(pore_walls.size());
+  for (Eigen::Index q = 0; q < P; ++q) diagonal_slot[static_cast<std::size_t>(q)] = slot(q, q);
+}
+
 SteadyFlow::SteadyFlow(const triangulation::PoreMesh& mesh, const PoreGeometry& geometry,
                        const linalg::SolverParams& solver)
-    : impl_(std::make_unique<Impl>(mesh, geometry, solver)) {}
+    : impl_(std::make_unique<Impl>(mesh, geometry, solver)) {
+  impl_->build_pattern();
+}
 
 SteadyFlow::~SteadyFlow() = default;
 
@@ -139,29 +176,30 @@ FlowSolution SteadyFlow::solve(const BoundaryConditions& bc) {
     return f == not_imposed ? 0.0 : bc[static_cast<std::size_t>(f)].pressure;
   };
 
-  // Same pattern for every condition: all link entries and all diagonals, zeros included.
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(4 * m.links.size() + P);
+  // Values on the pattern built once per mesh (all link entries and all diagonals).
+  linalg::SparseMatrix& A = m.matrix;
+  double* value = A.valuePtr();
+  std::fill(value, value + A.nonZeros(), 0.0);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(P));
-  for (const Link& l : m.links) {
+  for (std::size_t li = 0; li < m.links.size(); ++li) {
+    const Link& l = m.links[li];
+    const auto& at = m.link_slots[li];
     const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
-    const double off = (ua && ub) ? -l.g : 0.0;
-    entries.emplace_back(l.a, l.b, off);
-    entries.emplace_back(l.b, l.a, off);
-    entries.emplace_back(l.a, l.a, ua ? l.g : 0.0);
-    entries.emplace_back(l.b, l.b, ub ? l.g : 0.0);
+    if (ua && ub) {
+      value[at[2]] -= l.g;
+      value[at[3]] -= l.g;
+    }
+    if (ua) value[at[0]] += l.g;
+    if (ub) value[at[1]] += l.g;
     if (ua && !ub) rhs[l.a] += l.g * fixed_pressure(l.b);
     if (ub && !ua) rhs[l.b] += l.g * fixed_pressure(l.a);
   }
   for (std::size_t q = 0; q < P; ++q) {
     const auto qi = static_cast<std::int32_t>(q);
-    const bool unknown = is_unknown(qi);
-    entries.emplace_back(qi, qi, unknown ? 0.0 : m.reference_g);
-    if (!unknown) rhs[qi] = m.reference_g * fixed_pressure(qi);
+    if (is_unknown(qi)) continue;
+    value[m.diagonal_slot[q]] += m.reference_g;
+    rhs[qi] = m.reference_g * fixed_pressure(qi);
   }
-  linalg::SparseMatrix A(static_cast<Eigen::Index>(P), static_cast<Eigen::Index>(P));
-  A.setFromTriplets(entries.begin(), entries.end());
-  A.makeCompressed();
   const double assemble_s = clock.seconds();
 
   if (!m.solver) {
