@@ -2,6 +2,7 @@
 
 #include "geometry/measures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 
@@ -14,6 +15,31 @@ using triangulation::wall_is_max;
 using triangulation::wall_of;
 
 namespace {
+
+/// Distance from point c to segment [a, b].
+Real segment_distance(const Vec3& c, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const Real len2 = d.squaredNorm();
+  const Real t = len2 > 0 ? std::clamp((c - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * d - c).norm();
+}
+
+/// Area of the disc (c, r) inside the polygon, c being the polygon's vertex `slot`. When the
+/// disc reaches none of the edges away from c it is the sector between the two edges at c
+/// (the common case, and far cheaper); otherwise the exact intersection.
+Real corner_disc_area(const Vec3& c, Real r, std::span<const Vec3> poly, int slot) {
+  const int n = static_cast<int>(poly.size());
+  bool sector = true;
+  for (int e = 0; e < n && sector; ++e) {
+    const int f = (e + 1) % n;
+    if (e == slot || f == slot) continue;
+    sector = segment_distance(c, poly[static_cast<std::size_t>(e)], poly[static_cast<std::size_t>(f)]) >= r;
+  }
+  if (!sector) return geometry::disc_polygon_area(c, r, poly);
+  const Vec3& prev = poly[static_cast<std::size_t>((slot + n - 1) % n)];
+  const Vec3& next = poly[static_cast<std::size_t>((slot + 1) % n)];
+  return 0.5 * r * r * geometry::interior_angle(c, prev, next);
+}
 
 Vec3 project(Vec3 p, int w, const Box& box) {
   p[wall_axis(w)] = wall_is_max(w) ? box.hi[wall_axis(w)] : box.lo[wall_axis(w)];
@@ -81,9 +107,9 @@ Throat compute_throat(const std::array<VertexRef, 3>& facet, const Vec3& pa, con
   for (int m = 0; m < f.n_spheres; ++m) {
     const Vec3& c = sp.position[static_cast<std::size_t>(f.spheres[static_cast<std::size_t>(m)])];
     const Real r = sp.radius[static_cast<std::size_t>(f.spheres[static_cast<std::size_t>(m)])];
-    discs += geometry::disc_polygon_area(c, r, poly);
     // The polygon corner of sphere m and its two neighbours along the polygon.
     const int slot = f.sphere_slot[static_cast<std::size_t>(m)];
+    discs += corner_disc_area(c, r, poly, slot);
     const Vec3& prev = poly[static_cast<std::size_t>((slot + f.n_points - 1) % f.n_points)];
     const Vec3& next = poly[static_cast<std::size_t>((slot + 1) % f.n_points)];
     const Real omega = geometry::solid_angle(c, prev, next, pa) + geometry::solid_angle(c, prev, next, pb);
