@@ -94,3 +94,23 @@ TEST_CASE("pfv: a throat closed by overlapping discs has zero conductance, not N
   CHECK(t.conductance == 0.0);
   CHECK(std::isfinite(t.fluid_area));
 }
+
+TEST_CASE("pfv: a disc crossing the opposite edge of the facet is cut there, not taken as a sector",
+          "[pfv]") {
+  // Sphere 0 reaches past edge (1, 2); spheres 1 and 2 stay inside their sectors.
+  particles::ParticleSet sp;
+  const Vec3 A(0, 0, 0), B(1, 0, 0), C(0.3, 0.5, 0);
+  sp.add(A, 0.62);
+  sp.add(B, 0.1);
+  sp.add(C, 0.1);
+  const std::vector<Vec3> tri{A, B, C};
+  const double exact = geometry::triangle_area_vector(A, B, C).norm() - geometry::disc_polygon_area(A, 0.62, tri) -
+                       geometry::disc_polygon_area(B, 0.1, tri) - geometry::disc_polygon_area(C, 0.1, tri);
+  const double sector_only = geometry::triangle_area_vector(A, B, C).norm() -
+                             0.5 * 0.62 * 0.62 * geometry::interior_angle(A, B, C);
+  REQUIRE(geometry::disc_polygon_area(A, 0.62, tri) < 0.5 * 0.62 * 0.62 * geometry::interior_angle(A, B, C));
+  const Box box{Vec3::Constant(-10), Vec3::Constant(10)};
+  const Throat t = detail::compute_throat({0, 1, 2}, Vec3(0.4, 0.2, -0.5), Vec3(0.4, 0.2, 0.5), sp, box, FlowParams{});
+  CHECK(t.fluid_area == Approx(exact).epsilon(1e-13));
+  CHECK(t.fluid_area != Approx(sector_only - 0.5 * 0.01 * (geometry::interior_angle(B, A, C) + geometry::interior_angle(C, A, B))));
+}
