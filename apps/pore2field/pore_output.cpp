@@ -26,11 +26,8 @@ io::PoreFrame pore_frame(const particles::Packing& packing, const pfv::Permeabil
         cell[i] = v[i];
         continue;
       }
-      const int w = wall_of(v[i]);
-      Vec3 p = centroid;
-      p[wall_axis(w)] = wall_is_max(w) ? packing.box.hi[wall_axis(w)] : packing.box.lo[wall_axis(w)];
       cell[i] = static_cast<std::int64_t>(f.points.size());
-      f.points.push_back(p);
+      f.points.push_back(project_onto_wall(centroid, wall_of(v[i]), packing.box));
     }
     f.cells.push_back(cell);
   }

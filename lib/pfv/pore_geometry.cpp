@@ -18,7 +18,8 @@ namespace p2f::pfv {
 using triangulation::is_wall;
 using triangulation::VertexRef;
 using triangulation::wall_axis;
-using triangulation::wall_is_max;
+using triangulation::project_onto_wall;
+using triangulation::wall_coordinate;
 using triangulation::wall_of;
 
 namespace {
@@ -38,16 +39,6 @@ Split split(const std::array<VertexRef, N>& v) {
     else s.spheres[static_cast<std::size_t>(s.n_spheres++)] = x;
   }
   return s;
-}
-
-Real wall_coordinate(int w, const Box& box) {
-  return wall_is_max(w) ? box.hi[wall_axis(w)] : box.lo[wall_axis(w)];
-}
-
-/// Orthogonal projection of p onto the plane of wall w.
-Vec3 project(Vec3 p, int w, const Box& box) {
-  p[wall_axis(w)] = wall_coordinate(w, box);
-  return p;
 }
 
 /// Distance from p to the plane of wall w.
@@ -123,7 +114,7 @@ Real cell_solid_angle(const Split& s, int m, const particles::ParticleSet& sp, c
   int n = 0;
   for (int q = 0; q < s.n_spheres; ++q)
     if (q != m) rays[static_cast<std::size_t>(n++)] = sp.position[static_cast<std::size_t>(s.spheres[static_cast<std::size_t>(q)])];
-  for (int q = 0; q < s.n_walls; ++q) rays[static_cast<std::size_t>(n++)] = project(o, s.walls[static_cast<std::size_t>(q)], box);
+  for (int q = 0; q < s.n_walls; ++q) rays[static_cast<std::size_t>(n++)] = project_onto_wall(o, s.walls[static_cast<std::size_t>(q)], box);
   return geometry::solid_angle(o, rays[0], rays[1], rays[2]);
 }
 

@@ -37,6 +37,15 @@ constexpr int wall_axis(int w) { return w / 2; }
 constexpr bool wall_is_max(int w) { return w % 2 == 1; }
 /// Name: "x_min", ..., "z_max".
 std::string wall_name(int w);
+/// Coordinate of wall w's plane along its axis [m].
+inline Real wall_coordinate(int w, const Box& box) {
+  return wall_is_max(w) ? box.hi[wall_axis(w)] : box.lo[wall_axis(w)];
+}
+/// Orthogonal projection of p onto the plane of wall w [m].
+inline Vec3 project_onto_wall(Vec3 p, int w, const Box& box) {
+  p[wall_axis(w)] = wall_coordinate(w, box);
+  return p;
+}
 
 /// Options of the triangulation.
 struct TriangulationParams {

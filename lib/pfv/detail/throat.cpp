@@ -10,8 +10,7 @@ namespace p2f::pfv::detail {
 
 using triangulation::is_wall;
 using triangulation::VertexRef;
-using triangulation::wall_axis;
-using triangulation::wall_is_max;
+using triangulation::project_onto_wall;
 using triangulation::wall_of;
 
 namespace {
@@ -41,11 +40,6 @@ Real corner_disc_area(const Vec3& c, Real r, std::span<const Vec3> poly, int slo
   return 0.5 * r * r * geometry::interior_angle(c, prev, next);
 }
 
-Vec3 project(Vec3 p, int w, const Box& box) {
-  p[wall_axis(w)] = wall_is_max(w) ? box.hi[wall_axis(w)] : box.lo[wall_axis(w)];
-  return p;
-}
-
 }  // namespace
 
 FacetPolygon facet_polygon(const std::array<VertexRef, 3>& facet, const particles::ParticleSet& sp,
@@ -69,15 +63,15 @@ FacetPolygon facet_polygon(const std::array<VertexRef, 3>& facet, const particle
       f.sphere_slot = {0, 1, 0};
       put(P(0));
       put(P(1));
-      put(project(P(1), walls[0], box));
-      put(project(P(0), walls[0], box));
+      put(project_onto_wall(P(1), walls[0], box));
+      put(project_onto_wall(P(0), walls[0], box));
       break;
     case 1:  // A, A1, A12, A2
       f.sphere_slot = {0, 0, 0};
       put(P(0));
-      put(project(P(0), walls[0], box));
-      put(project(project(P(0), walls[0], box), walls[1], box));
-      put(project(P(0), walls[1], box));
+      put(project_onto_wall(P(0), walls[0], box));
+      put(project_onto_wall(project_onto_wall(P(0), walls[0], box), walls[1], box));
+      put(project_onto_wall(P(0), walls[1], box));
       break;
     default: break;  // three walls: no polygon
   }
