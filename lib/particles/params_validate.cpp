@@ -4,11 +4,13 @@
 
 #include "core/error.hpp"
 #include "particles/loose_cloud.hpp"
+#include "particles/material.hpp"
 #include "particles/psd.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -130,6 +132,16 @@ void LooseCloudParams::validate() const {
       throw input_error({}, fmt::format("cloud.aspect[{}]", i), fmt::format("{}", aspect[i]),
                         "must be finite and > 0");
     }
+  }
+}
+
+void Material::validate() const {
+  require_positive("material.density", density);
+  require_positive("material.young_modulus", young_modulus);
+  require_fraction("material.stiffness_ratio", stiffness_ratio);
+  if (!(friction_angle >= 0.0 && friction_angle < std::numbers::pi / 2)) {
+    throw input_error({}, "material.friction_angle", fmt::format("{} rad", friction_angle),
+                      "must be in [0, 90) deg");
   }
 }
 

@@ -8,11 +8,6 @@
 
 namespace p2f::triangulation {
 
-std::string wall_name(int w) {
-  static const char* names[n_walls] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
-  return (w >= 0 && w < n_walls) ? names[w] : "not_a_wall";
-}
-
 void TriangulationParams::validate() const {
   if (!(wall_sphere_factor >= 1e2 && wall_sphere_factor <= 1e7))
     throw input_error({}, "triangulation.wall_sphere_factor", fmt::format("{}", wall_sphere_factor),

@@ -7,6 +7,7 @@
 /// cells with 1 to 3 wall vertices are the boundary ("fictitious") cells between the spheres and
 /// the walls. Cells whose four vertices are walls carry no pore and are left out.
 
+#include "core/box_faces.hpp"
 #include "core/types.hpp"
 
 #include <array>
@@ -22,30 +23,26 @@ using VertexRef = std::int32_t;
 using CellIndex = std::int32_t;
 inline constexpr CellIndex no_cell = -1;
 
-/// The six walls of the box, in this order: x_min, x_max, y_min, y_max, z_min, z_max.
-enum Wall : int { x_min = 0, x_max = 1, y_min = 2, y_max = 3, z_min = 4, z_max = 5 };
-inline constexpr int n_walls = 6;
+// The box faces (Wall, n_walls, wall_axis, ...) are p2f's, from core/box_faces.hpp.
+using p2f::n_walls;
+using p2f::project_onto_wall;
+using p2f::Wall;
+using p2f::wall_axis;
+using p2f::wall_coordinate;
+using p2f::wall_is_max;
+using p2f::wall_name;
+using p2f::x_max;
+using p2f::x_min;
+using p2f::y_max;
+using p2f::y_min;
+using p2f::z_max;
+using p2f::z_min;
 
 /// Vertex code of wall w.
 constexpr VertexRef wall_vertex(int w) { return -(w + 1); }
 constexpr bool is_wall(VertexRef v) { return v < 0; }
 /// Wall index of a wall vertex.
 constexpr int wall_of(VertexRef v) { return -v - 1; }
-/// Axis (0, 1, 2) normal to wall w.
-constexpr int wall_axis(int w) { return w / 2; }
-/// True for the walls at the box's maximum coordinate.
-constexpr bool wall_is_max(int w) { return w % 2 == 1; }
-/// Name: "x_min", ..., "z_max".
-std::string wall_name(int w);
-/// Coordinate of wall w's plane along its axis [m].
-inline Real wall_coordinate(int w, const Box& box) {
-  return wall_is_max(w) ? box.hi[wall_axis(w)] : box.lo[wall_axis(w)];
-}
-/// Orthogonal projection of p onto the plane of wall w [m].
-inline Vec3 project_onto_wall(Vec3 p, int w, const Box& box) {
-  p[wall_axis(w)] = wall_coordinate(w, box);
-  return p;
-}
 
 /// Options of the triangulation.
 struct TriangulationParams {

@@ -1,0 +1,47 @@
+#pragma once
+/// \file Broad phase: candidate contact pairs of strongly polydisperse spheres.
+///
+/// A hierarchical grid: the radii are split into levels of at most a factor 2 in radius, each
+/// level binned on its own uniform grid whose cell edge is 2 (r_max_level + margin). A sphere
+/// looks for partners in every level within the box [x - (R + r_max_level + 2 margin),
+/// x + (R + r_max_level + 2 margin)], so the work per sphere stays bounded whatever the size
+/// ratio (a fine sphere sees 8-27 cells of the coarse level, not hundreds of fine spheres per
+/// coarse-sized cell). Verlet lists: a pair is a candidate when the gap between the spheres is
+/// below 2 margin, so the list stays valid until some sphere has moved (plus grown) by margin.
+
+#include "core/types.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace p2f::dem {
+
+/// Index of a particle in the contact arrays (32 bits: the arrays are the largest in memory).
+using Index = std::int32_t;
+
+/// Candidate pairs (first < second), sorted by first then second.
+struct CandidatePairs {
+  std::vector<Index> first;
+  std::vector<Index> second;
+  std::size_t size() const { return first.size(); }
+};
+
+/// Statistics of the last search (for benchmarks and logs).
+struct BroadPhaseStats {
+  int n_levels = 0;            ///< Grid levels used.
+  std::size_t n_cells = 0;     ///< Cells over all levels.
+  std::size_t n_candidates = 0;
+};
+
+/// Finds every pair (i, j), i < j, with |x_i - x_j| < R_i + R_j + 2 margin. `margin` [m] >= 0.
+/// Deterministic and independent of the thread count (each sphere's partners are found and
+/// sorted independently, then concatenated in sphere order). `threads` <= 0: OpenMP default.
+CandidatePairs find_candidate_pairs(std::span<const Vec3> position, std::span<const Real> radius,
+                                    Real margin, int threads, BroadPhaseStats* stats = nullptr);
+
+/// The reference O(N^2) search, for tests.
+CandidatePairs find_candidate_pairs_brute_force(std::span<const Vec3> position,
+                                                std::span<const Real> radius, Real margin);
+
+}  // namespace p2f::dem

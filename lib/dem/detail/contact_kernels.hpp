@@ -1,0 +1,178 @@
+#pragma once
+// Force passes over the contact slots, instantiated once per contact law (contact_law.cpp).
+// Each slot is computed independently (no writes to particles), so the loops are parallel and
+// their results do not depend on the thread count.
+
+#include "core/box_faces.hpp"
+#include "dem/contact_law.hpp"
+#include "dem/contacts.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+
+namespace p2f::dem::detail {
+
+/// What the force passes read.
+struct ForceInput {
+  std::span<const Vec3> position;
+  std::span<const Vec3> velocity;          ///< v(t - dt/2)
+  std::span<const Vec3> angular_velocity;  ///< w(t - dt/2)
+  std::span<const Real> radius;
+  Real young = 0.0;
+  Real stiffness_ratio = 0.0;
+  Real tan_friction = 0.0;       ///< Sphere-sphere.
+  Real tan_wall_friction = 0.0;  ///< Sphere-wall.
+  Real dt = 0.0;
+  const Box* walls = nullptr;
+  const std::array<Real, n_walls>* wall_velocity = nullptr;  ///< Outward [m/s].
+  int threads = 1;
+};
+
+/// Rotates a stored tangential force with the contact frame: the normal turned from n_old to
+/// n (rotation n_old x n) and the pair spins about n at w_n; then it is put back in the tangent
+/// plane, keeping its magnitude.
+inline Vec3 rotate_shear(const Vec3& shear, const Vec3& n_old, const Vec3& n, Real spin_angle) {
+  if (shear.isZero(0.0)) return shear;
+  const Real magnitude = shear.norm();
+  Vec3 s = shear - shear.cross(n_old.cross(n));
+  s -= s.cross(spin_angle * n);
+  s -= s.dot(n) * n;
+  const Real new_magnitude = s.norm();
+  return new_magnitude > 0.0 ? Vec3(s * (magnitude / new_magnitude)) : Vec3(Vec3::Zero());
+}
+
+/// Incremental tangential spring with Coulomb slip (eq. 2): the shear force grows by -K_t dU_t
+/// and is scaled back onto the cone |F_t| <= tan(phi) F_n.
+inline Vec3 update_shear(Vec3 shear, const Vec3& tangential_velocity, Real kt, Real dt, Real limit) {
+  shear -= kt * dt * tangential_velocity;
+  const Real s2 = shear.squaredNorm();
+  if (s2 > limit * limit) shear *= limit / std::sqrt(s2);
+  return shear;
+}
+
+template <class Law>
+void sphere_sphere_forces(const ForceInput& in, PairContacts& c) {
+  const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(c.size());
+#pragma omp parallel for schedule(static) num_threads(in.threads)
+  for (std::ptrdiff_t k = 0; k < m; ++k) {
+    const std::size_t s = static_cast<std::size_t>(k);
+    const std::size_t i = static_cast<std::size_t>(c.first[s]);
+    const std::size_t j = static_cast<std::size_t>(c.second[s]);
+    const Vec3 dx = in.position[j] - in.position[i];
+    const Real ri = in.radius[i], rj = in.radius[j];
+    const Real d2 = dx.squaredNorm();
+    if (d2 >= (ri + rj) * (ri + rj)) {
+      c.overlap[s] = (ri + rj) - std::sqrt(d2);
+      c.shear[s].setZero();
+      c.stiffness[s] = 0.0;
+      c.force[s].setZero();
+      c.moment[s].setZero();
+      continue;
+    }
+    const Real dist = std::sqrt(d2);
+    const Vec3 n = dist > 0.0 ? Vec3(dx / dist) : Vec3::UnitX();
+    const Real d = ri + rj - dist;
+    const Real kn = Law::normal_stiffness(ri, rj, in.young, d);
+    const Real fn = Law::normal_force(kn, d);
+    Vec3 shear = Vec3::Zero();
+    if (c.overlap[s] > 0.0) {
+      const Real spin = 0.5 * (in.angular_velocity[i] + in.angular_velocity[j]).dot(n) * in.dt;
+      shear = rotate_shear(c.shear[s], c.normal[s], n, spin);
+    }
+    // Relative velocity of j's contact point with respect to i's (contact point at the middle
+    // of the overlap), its tangential part.
+    const Vec3 vrel = (in.velocity[j] + in.angular_velocity[j].cross(-(rj - 0.5 * d) * n)) -
+                      (in.velocity[i] + in.angular_velocity[i].cross((ri - 0.5 * d) * n));
+    const Vec3 vt = vrel - vrel.dot(n) * n;
+    shear = update_shear(shear, vt, in.stiffness_ratio * kn, in.dt, in.tan_friction * fn);
+    c.shear[s] = shear;
+    c.normal[s] = n;
+    c.overlap[s] = d;
+    c.stiffness[s] = kn;
+    c.force[s] = fn * n + shear;
+    c.moment[s] = n.cross(shear);
+  }
+}
+
+template <class Law>
+void sphere_wall_forces(const ForceInput& in, WallContacts& c) {
+  const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(c.size());
+#pragma omp parallel for schedule(static) num_threads(in.threads)
+  for (std::ptrdiff_t k = 0; k < m; ++k) {
+    const std::size_t s = static_cast<std::size_t>(k);
+    const std::size_t i = static_cast<std::size_t>(c.particle[s]);
+    const int w = c.wall[s];
+    const int a = wall_axis(w);
+    const Real sign = wall_sign(w);
+    const Real r = in.radius[i];
+    // Gap between the centre and the wall plane, positive inside the box.
+    const Real gap = sign * (wall_coordinate(w, *in.walls) - in.position[i][a]);
+    const Real d = r - gap;
+    if (d <= 0.0) {
+      c.overlap[s] = d;
+      c.shear[s].setZero();
+      c.stiffness[s] = 0.0;
+      c.force[s].setZero();
+      c.moment[s].setZero();
+      continue;
+    }
+    Vec3 n = Vec3::Zero();  // outward: from the particle to the wall
+    n[a] = sign;
+    const Real kn = Law::wall_normal_stiffness(r, in.young, d);
+    const Real fn = Law::normal_force(kn, d);
+    Vec3 shear = Vec3::Zero();
+    if (in.tan_wall_friction > 0.0) {
+      if (c.overlap[s] > 0.0) shear = rotate_shear(c.shear[s], n, n, in.angular_velocity[i].dot(n) * in.dt);
+      Vec3 v_wall = Vec3::Zero();
+      v_wall[a] = sign * (*in.wall_velocity)[static_cast<std::size_t>(w)];
+      const Vec3 vrel = in.velocity[i] + in.angular_velocity[i].cross((r - 0.5 * d) * n) - v_wall;
+      const Vec3 vt = vrel - vrel.dot(n) * n;
+      shear = update_shear(shear, vt, in.stiffness_ratio * kn, in.dt, in.tan_wall_friction * fn);
+    }
+    c.shear[s] = shear;
+    c.overlap[s] = d;
+    c.stiffness[s] = kn;
+    c.force[s] = -fn * n + shear;
+    c.moment[s] = n.cross(shear);
+  }
+}
+
+/// Elastic energy of the sphere-sphere slots [J] (normal spring + tangential spring).
+template <class Law>
+Real sphere_sphere_energy(const PairContacts& c, Real stiffness_ratio) {
+  Real e = 0.0;
+  for (std::size_t s = 0; s < c.size(); ++s) {
+    if (c.overlap[s] <= 0.0) continue;
+    e += Law::normal_energy(c.stiffness[s], c.overlap[s]);
+    if (stiffness_ratio > 0.0) e += 0.5 * c.shear[s].squaredNorm() / (stiffness_ratio * c.stiffness[s]);
+  }
+  return e;
+}
+
+template <class Law>
+Real sphere_wall_energy(const WallContacts& c, Real stiffness_ratio) {
+  Real e = 0.0;
+  for (std::size_t s = 0; s < c.size(); ++s) {
+    if (c.overlap[s] <= 0.0) continue;
+    e += Law::normal_energy(c.stiffness[s], c.overlap[s]);
+    if (stiffness_ratio > 0.0) e += 0.5 * c.shear[s].squaredNorm() / (stiffness_ratio * c.stiffness[s]);
+  }
+  return e;
+}
+
+/// One row of the contact-law table: the passes instantiated for a law.
+struct ContactLawKernels {
+  const char* name;
+  void (*sphere_sphere)(const ForceInput&, PairContacts&);
+  void (*sphere_wall)(const ForceInput&, WallContacts&);
+  Real (*pair_energy)(const PairContacts&, Real stiffness_ratio);
+  Real (*wall_energy)(const WallContacts&, Real stiffness_ratio);
+};
+
+/// The table row of a law.
+const ContactLawKernels& kernels_of(ContactLawKind kind);
+
+}  // namespace p2f::dem::detail

@@ -1,0 +1,415 @@
+#include "dem/engine.hpp"
+
+#include "dem/detail/contact_kernels.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace p2f::dem {
+namespace {
+
+/// Cundall local damping of one component: F (1 - lambda sign(F v)), with v the velocity at
+/// mid-step (v(t - dt/2) + dt/2 F/m).
+inline Real damped(Real f, Real v, Real inv_mass_dt_half, Real lambda) {
+  const Real v_mid = v + inv_mass_dt_half * f;
+  const Real fv = f * v_mid;
+  return fv > 0.0 ? f * (1.0 - lambda) : (fv < 0.0 ? f * (1.0 + lambda) : f);
+}
+
+/// The energy test of the stability checks: dissipation only lowers the energy, so the energy
+/// held stays below the budget; twice the budget plus half the magnitudes (the leapfrog's
+/// half-step velocities and first-order growth work make the balance inexact by a fraction of
+/// them) is a bound that a stable run never crosses and a diverging one crosses within a few
+/// steps (its energy grows geometrically).
+bool exceeds_budget(Real held, Real budget, Real magnitude) {
+  return held > 2.0 * std::max(budget, 0.0) + 0.5 * magnitude + std::numeric_limits<Real>::min();
+}
+
+}  // namespace
+
+DemEngine::DemEngine(particles::ParticleSet spheres, const Box& box, const particles::Material& material,
+                     const DemParams& params, const WallParams& walls)
+    : spheres_(std::move(spheres)), material_(material), params_(params), wall_params_(walls) {
+  material_.validate();
+  params_.validate();
+  wall_params_.validate();
+  if (!box.is_valid()) throw InputError("dem: the box must have positive, finite edges");
+  if (spheres_.empty()) throw InputError("dem: no spheres");
+  for (std::size_t i = 0; i < spheres_.n(); ++i) {
+    const Vec3& x = spheres_.position[i];
+    if (!((x.array() >= box.lo.array()).all() && (x.array() <= box.hi.array()).all()) ||
+        !(spheres_.radius[i] > 0.0)) {
+      throw InputError(fmt::format("dem: sphere id {} at ({}, {}, {}) with radius {} is not a sphere "
+                                   "of positive radius centred inside the box",
+                                   spheres_.id[i], x[0], x[1], x[2], spheres_.radius[i]));
+    }
+  }
+  threads_ = params_.threads > 0 ? params_.threads : omp_get_max_threads();
+  walls_.box = box;
+  spheres_.set_density(material_.density);
+  sort_spatially();
+  rebuild();
+  // A force pass without time increment measures the contacts present at the start (their
+  // stiffness sets the first time step; their energy is the initial elastic energy).
+  const auto& law = detail::kernels_of(params_.contact_law);
+  detail::ForceInput in{spheres_.position, spheres_.velocity, spheres_.angular_velocity, spheres_.radius,
+                        material_.young_modulus, material_.stiffness_ratio, std::tan(material_.friction_angle),
+                        std::tan(wall_params_.friction_angle), 0.0, &walls_.box, &walls_.velocity, threads_};
+  law.sphere_sphere(in, pairs_);
+  law.sphere_wall(in, wall_slots_);
+  update_time_step();
+  step_kinetic_ = kinetic_energy();
+  initial_potential_ = potential_energy();
+  step_potential_ = initial_potential_;
+  const EnergyBalance e = energy();
+  initial_energy_ = e.kinetic + e.elastic;
+}
+
+void DemEngine::sort_spatially() {
+  // Cells of one mean diameter, visited x fastest: neighbours in space become neighbours in
+  // memory (the contact passes then read nearby cache lines).
+  const Real mean_r = std::accumulate(spheres_.radius.begin(), spheres_.radius.end(), 0.0) / spheres_.n();
+  const Vec3 size = walls_.box.size();
+  std::array<std::int64_t, 3> dims{};
+  for (int a = 0; a < 3; ++a) dims[static_cast<std::size_t>(a)] = std::max<std::int64_t>(1, static_cast<std::int64_t>(size[a] / (2.0 * mean_r)));
+  std::vector<std::int64_t> key(spheres_.n());
+  for (std::size_t i = 0; i < spheres_.n(); ++i) {
+    std::array<std::int64_t, 3> c{};
+    for (int a = 0; a < 3; ++a) {
+      const auto d = dims[static_cast<std::size_t>(a)];
+      c[static_cast<std::size_t>(a)] = std::clamp<std::int64_t>(static_cast<std::int64_t>((spheres_.position[i][a] - walls_.box.lo[a]) / size[a] * d), 0, d - 1);
+    }
+    key[i] = (c[2] * dims[1] + c[1]) * dims[0] + c[0];
+  }
+  std::vector<std::size_t> order(spheres_.n());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  spheres_.permute(order);
+}
+
+void DemEngine::rebuild() {
+  margin_ = params_.verlet_margin * *std::min_element(spheres_.radius.begin(), spheres_.radius.end());
+  const CandidatePairs candidates =
+      find_candidate_pairs(spheres_.position, spheres_.radius, margin_, threads_, &broad_phase_);
+  pairs_.reset(candidates, spheres_.n());
+  std::vector<Index> wp;
+  std::vector<int> ww;
+  for (std::size_t i = 0; i < spheres_.n(); ++i) {
+    for (int w = 0; w < n_walls; ++w) {
+      const Real gap = wall_sign(w) * (wall_coordinate(w, walls_.box) - spheres_.position[i][wall_axis(w)]);
+      if (gap < spheres_.radius[i] + margin_) {
+        wp.push_back(static_cast<Index>(i));
+        ww.push_back(w);
+      }
+    }
+  }
+  wall_slots_.reset(wp, ww, spheres_.n());
+  reference_position_ = spheres_.position;
+  reference_radius_ = spheres_.radius;
+  reference_box_ = walls_.box;
+  max_travel_ = 0.0;
+  needs_rebuild_ = false;
+  ++n_rebuilds_;
+}
+
+Real DemEngine::critical_time_step() const {
+  const std::size_t n = spheres_.n();
+  std::vector<Real> kn(n, 0.0), kr(n, 0.0);
+  const Real alpha = material_.stiffness_ratio;
+  for (std::size_t s = 0; s < pairs_.size(); ++s) {
+    if (pairs_.overlap[s] <= 0.0) continue;
+    const std::size_t i = static_cast<std::size_t>(pairs_.first[s]);
+    const std::size_t j = static_cast<std::size_t>(pairs_.second[s]);
+    const Real k = pairs_.stiffness[s];
+    const Real kmax = std::max(k, alpha * k);
+    kn[i] += kmax;
+    kn[j] += kmax;
+    const Real li = spheres_.radius[i] - 0.5 * pairs_.overlap[s];
+    const Real lj = spheres_.radius[j] - 0.5 * pairs_.overlap[s];
+    kr[i] += alpha * k * li * li;
+    kr[j] += alpha * k * lj * lj;
+  }
+  for (std::size_t s = 0; s < wall_slots_.size(); ++s) {
+    if (wall_slots_.overlap[s] <= 0.0) continue;
+    const std::size_t i = static_cast<std::size_t>(wall_slots_.particle[s]);
+    const Real k = wall_slots_.stiffness[s];
+    kn[i] += std::max(k, alpha * k);
+    const Real l = spheres_.radius[i] - 0.5 * wall_slots_.overlap[s];
+    if (wall_params_.friction_angle > 0.0) kr[i] += alpha * k * l * l;
+  }
+  Real dt = std::numeric_limits<Real>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kn[i] > 0.0) dt = std::min(dt, std::sqrt(spheres_.mass[i] / kn[i]));
+    if (kr[i] > 0.0) dt = std::min(dt, std::sqrt(spheres_.inertia[i] / kr[i]));
+  }
+  if (std::isfinite(dt)) return dt;
+  Real rmin = std::numeric_limits<Real>::infinity();
+  for (Real r : spheres_.radius) rmin = std::min(rmin, r);
+  return rmin * std::sqrt(material_.density / material_.young_modulus);
+}
+
+void DemEngine::update_time_step() {
+  const Real critical = critical_time_step();
+  if (params_.time_step > 0.0) {
+    dt_ = params_.time_step;
+    if (dt_ > critical && !warned_time_step_) {
+      spdlog::warn("dem: time step {:.4g} s is {:.3g} x the critical estimate {:.4g} s; the run is "
+                   "likely unstable (the stability checks will stop it)",
+                   dt_, dt_ / critical, critical);
+      warned_time_step_ = true;
+    }
+  } else {
+    dt_ = params_.time_step_safety * critical;
+  }
+}
+
+Status DemEngine::step() {
+  if (needs_rebuild_) rebuild();
+  const auto& law = detail::kernels_of(params_.contact_law);
+  const detail::ForceInput in{spheres_.position, spheres_.velocity, spheres_.angular_velocity, spheres_.radius,
+                              material_.young_modulus, material_.stiffness_ratio, std::tan(material_.friction_angle),
+                              std::tan(wall_params_.friction_angle), dt_, &walls_.box, &walls_.velocity, threads_};
+  law.sphere_sphere(in, pairs_);
+  law.sphere_wall(in, wall_slots_);
+  gather_and_integrate();
+  move_walls();
+  time_ += dt_;
+  ++step_count_;
+  const Real budget = initial_energy_ + work_in_;
+  const Real potential = step_potential_ - initial_potential_;
+  if (!std::isfinite(step_kinetic_) || exceeds_budget(step_kinetic_ + potential, budget, step_kinetic_ + std::abs(potential))) {
+    return {StatusCode::unstable,
+            fmt::format("dem: unstable at step {} (t = {:.6g} s): kinetic energy {:.4g} J exceeds twice "
+                        "the energy put in ({:.4g} J); time step {:.4g} s = {:.3g} x the critical "
+                        "estimate {:.4g} s. Reduce dem.time_step or dem.time_step_safety.",
+                        step_count_, time_, step_kinetic_, budget, dt_, dt_ / critical_time_step(),
+                        critical_time_step())};
+  }
+  if (step_count_ % params_.check_interval == 0) {
+    Status s = check_stability();
+    if (!s.ok()) return s;
+    update_time_step();
+  }
+  if (max_travel_ >= margin_) needs_rebuild_ = true;
+  return {};
+}
+
+void DemEngine::gather_and_integrate() {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(spheres_.n());
+  const Real dt = dt_;
+  const Real lambda = params_.damping;
+  const Vec3 g = params_.gravity;
+  const PairContacts& c = pairs_;
+  const WallContacts& wc = wall_slots_;
+  auto& sp = spheres_;
+  Real travel = 0.0, kinetic = 0.0, work = 0.0, potential = 0.0;
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : travel) reduction(+ : kinetic, work, potential)
+  for (std::ptrdiff_t p = 0; p < n; ++p) {
+    const std::size_t i = static_cast<std::size_t>(p);
+    const Real r = sp.radius[i];
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (Index s = c.first_start[i]; s < c.first_start[i + 1]; ++s) {
+      const std::size_t k = static_cast<std::size_t>(s);
+      f -= c.force[k];
+      t -= (r - 0.5 * c.overlap[k]) * c.moment[k];
+    }
+    for (Index q = c.second_start[i]; q < c.second_start[i + 1]; ++q) {
+      const std::size_t k = static_cast<std::size_t>(c.by_second[static_cast<std::size_t>(q)]);
+      f += c.force[k];
+      t -= (r - 0.5 * c.overlap[k]) * c.moment[k];
+    }
+    for (Index s = wc.particle_start[i]; s < wc.particle_start[i + 1]; ++s) {
+      const std::size_t k = static_cast<std::size_t>(s);
+      f += wc.force[k];
+      t += (r - 0.5 * wc.overlap[k]) * wc.moment[k];
+    }
+    const Real m = sp.mass[i], inertia = sp.inertia[i];
+    f += sp.external_force[i] + m * g;
+    sp.force[i] = f;
+    sp.torque[i] = t;
+    const Vec3 v_old = sp.velocity[i];
+    for (int a = 0; a < 3; ++a) {
+      const Real fa = lambda > 0.0 ? damped(f[a], sp.velocity[i][a], 0.5 * dt / m, lambda) : f[a];
+      sp.velocity[i][a] += dt * fa / m;
+      const Real ta = lambda > 0.0 ? damped(t[a], sp.angular_velocity[i][a], 0.5 * dt / inertia, lambda) : t[a];
+      sp.angular_velocity[i][a] += dt * ta / inertia;
+    }
+    sp.position[i] += dt * sp.velocity[i];
+    work += dt * sp.external_force[i].dot(0.5 * (v_old + sp.velocity[i]));
+    kinetic += 0.5 * m * sp.velocity[i].squaredNorm() + 0.5 * inertia * sp.angular_velocity[i].squaredNorm();
+    potential -= m * g.dot(sp.position[i]);
+    travel = std::max(travel, (sp.position[i] - reference_position_[i]).norm() + (r - reference_radius_[i]));
+  }
+  step_kinetic_ = kinetic;
+  step_potential_ = potential;
+  work_in_ += work;
+  max_travel_ = travel;
+}
+
+void DemEngine::move_walls() {
+  walls_.force.fill(0.0);
+  walls_.stiffness.fill(0.0);
+  for (std::size_t s = 0; s < wall_slots_.size(); ++s) {
+    if (wall_slots_.overlap[s] <= 0.0) continue;
+    const int w = wall_slots_.wall[s];
+    // The particle pushes the wall outward: minus the wall force's component along -n.
+    walls_.force[static_cast<std::size_t>(w)] += -wall_sign(w) * wall_slots_.force[s][wall_axis(w)];
+    walls_.stiffness[static_cast<std::size_t>(w)] += wall_slots_.stiffness[s];
+  }
+  const Real rmin = *std::min_element(spheres_.radius.begin(), spheres_.radius.end());
+  walls_.velocity = wall_velocities(wall_params_, walls_, dt_, 1e-3 * rmin);
+  Real wall_travel = 0.0;
+  for (int w = 0; w < n_walls; ++w) {
+    const std::size_t k = static_cast<std::size_t>(w);
+    const Real dx = walls_.velocity[k] * dt_;
+    if (dx == 0.0) continue;
+    // Work of the wall on the spheres: the wall pushes inward with force[k] while moving
+    // outward by dx.
+    work_in_ -= walls_.force[k] * dx;
+    walls_.displacement[k] += dx;
+    const int a = wall_axis(w);
+    if (wall_is_max(w)) walls_.box.hi[a] += dx;
+    else walls_.box.lo[a] -= dx;
+  }
+  for (int w = 0; w < n_walls; ++w) {
+    wall_travel = std::max(wall_travel, std::abs(wall_coordinate(w, walls_.box) - wall_coordinate(w, reference_box_)));
+  }
+  max_travel_ += wall_travel;
+  if (!walls_.box.is_valid())
+    throw RunError(fmt::format("dem: the walls crossed each other at step {}", step_count_));
+}
+
+Status DemEngine::run(std::int64_t n_steps, Progress* progress) {
+  for (std::int64_t k = 0; k < n_steps; ++k) {
+    Status s = step();
+    if (!s.ok()) return s;
+    if (progress && (k % 256 == 0 || k + 1 == n_steps)) progress->update(k + 1);
+  }
+  return check_stability();
+}
+
+Status DemEngine::check_stability() {
+  const EnergyBalance e = energy();
+  Real worst = 0.0;
+  std::size_t worst_slot = 0;
+  bool worst_is_pair = false;
+  for (std::size_t s = 0; s < pairs_.size(); ++s) {
+    if (pairs_.overlap[s] <= 0.0) continue;
+    const Real rmin = std::min(spheres_.radius[static_cast<std::size_t>(pairs_.first[s])],
+                               spheres_.radius[static_cast<std::size_t>(pairs_.second[s])]);
+    if (pairs_.overlap[s] / rmin > worst) {
+      worst = pairs_.overlap[s] / rmin;
+      worst_slot = s;
+      worst_is_pair = true;
+    }
+  }
+  for (std::size_t s = 0; s < wall_slots_.size(); ++s) {
+    const Real ratio = wall_slots_.overlap[s] / spheres_.radius[static_cast<std::size_t>(wall_slots_.particle[s])];
+    if (ratio > worst) {
+      worst = ratio;
+      worst_is_pair = false;
+    }
+  }
+  const std::string where = fmt::format("at step {} (t = {:.6g} s, time step {:.4g} s = {:.3g} x the critical estimate)",
+                                        step_count_, time_, dt_, dt_ / critical_time_step());
+  if (!std::isfinite(e.total())) {
+    return {StatusCode::unstable, fmt::format("dem: non-finite energy {}", where)};
+  }
+  if (exceeds_budget(e.total(), e.budget(), e.kinetic + e.elastic + std::abs(e.potential))) {
+    return {StatusCode::unstable,
+            fmt::format("dem: unstable {}: the energy {:.4g} J exceeds twice the energy put in ({:.4g} J). "
+                        "Reduce dem.time_step or dem.time_step_safety.", where, e.total(), e.budget())};
+  }
+  if (worst > params_.max_overlap_ratio) {
+    std::string pair;
+    if (worst_is_pair) {
+      pair = fmt::format(" (spheres id {} and {})", spheres_.id[static_cast<std::size_t>(pairs_.first[worst_slot])],
+                         spheres_.id[static_cast<std::size_t>(pairs_.second[worst_slot])]);
+    }
+    return {StatusCode::unstable,
+            fmt::format("dem: overlap of {:.3g} x the smaller radius{} {} exceeds dem.max_overlap_ratio = {}: the "
+                        "spheres are passing through each other (too soft, too fast, or too large a time step)",
+                        worst, pair, where, params_.max_overlap_ratio)};
+  }
+  return {};
+}
+
+Real DemEngine::kinetic_energy() const {
+  Real e = 0.0;
+  for (std::size_t i = 0; i < spheres_.n(); ++i) {
+    e += 0.5 * spheres_.mass[i] * spheres_.velocity[i].squaredNorm() +
+         0.5 * spheres_.inertia[i] * spheres_.angular_velocity[i].squaredNorm();
+  }
+  return e;
+}
+
+Real DemEngine::potential_energy() const {
+  Real e = 0.0;
+  for (std::size_t i = 0; i < spheres_.n(); ++i) e -= spheres_.mass[i] * params_.gravity.dot(spheres_.position[i]);
+  return e;
+}
+
+EnergyBalance DemEngine::energy() const {
+  const auto& law = detail::kernels_of(params_.contact_law);
+  EnergyBalance e;
+  e.kinetic = kinetic_energy();
+  e.elastic = law.pair_energy(pairs_, material_.stiffness_ratio) + law.wall_energy(wall_slots_, material_.stiffness_ratio);
+  e.potential = potential_energy() - initial_potential_;
+  e.initial = initial_energy_;
+  e.work_in = work_in_;
+  return e;
+}
+
+std::size_t DemEngine::n_contacts() const {
+  return static_cast<std::size_t>(std::count_if(pairs_.overlap.begin(), pairs_.overlap.end(), [](Real d) { return d > 0.0; }));
+}
+
+std::size_t DemEngine::n_wall_contacts() const {
+  return static_cast<std::size_t>(std::count_if(wall_slots_.overlap.begin(), wall_slots_.overlap.end(), [](Real d) { return d > 0.0; }));
+}
+
+void DemEngine::set_friction_angle(Real phi) {
+  if (!(phi >= 0.0 && phi < std::numbers::pi / 2))
+    throw InputError(fmt::format("dem: friction angle {} rad must be in [0, pi/2)", phi));
+  material_.friction_angle = phi;
+}
+
+void DemEngine::scale_radii(Real factor) {
+  if (!(factor > 0.0 && std::isfinite(factor))) throw RunError(fmt::format("dem: radius factor {} must be > 0", factor));
+  // Work of growth against the normal forces: F_n d(overlap), d(overlap) = dR_i + dR_j; and the
+  // kinetic energy that the added mass carries at unchanged velocities.
+  Real work = 0.0;
+  for (std::size_t s = 0; s < pairs_.size(); ++s) {
+    if (pairs_.overlap[s] <= 0.0) continue;
+    const Real grow = (factor - 1.0) * (spheres_.radius[static_cast<std::size_t>(pairs_.first[s])] +
+                                        spheres_.radius[static_cast<std::size_t>(pairs_.second[s])]);
+    work += pairs_.stiffness[s] * pairs_.overlap[s] * grow;
+  }
+  for (std::size_t s = 0; s < wall_slots_.size(); ++s) {
+    if (wall_slots_.overlap[s] > 0.0)
+      work += wall_slots_.stiffness[s] * wall_slots_.overlap[s] * (factor - 1.0) * spheres_.radius[static_cast<std::size_t>(wall_slots_.particle[s])];
+  }
+  const Real f3 = factor * factor * factor;
+  Real translational = 0.0, rotational = 0.0;
+  for (std::size_t i = 0; i < spheres_.n(); ++i) {
+    translational += 0.5 * spheres_.mass[i] * spheres_.velocity[i].squaredNorm();
+    rotational += 0.5 * spheres_.inertia[i] * spheres_.angular_velocity[i].squaredNorm();
+    spheres_.radius[i] *= factor;
+    spheres_.mass[i] *= f3;
+    spheres_.inertia[i] *= f3 * factor * factor;
+  }
+  work_in_ += work + (f3 - 1.0) * translational + (f3 * factor * factor - 1.0) * rotational;
+  Real travel = 0.0;
+  for (std::size_t i = 0; i < spheres_.n(); ++i)
+    travel = std::max(travel, (spheres_.position[i] - reference_position_[i]).norm() + (spheres_.radius[i] - reference_radius_[i]));
+  max_travel_ = std::max(max_travel_, travel);
+  if (max_travel_ >= margin_) needs_rebuild_ = true;
+}
+
+}  // namespace p2f::dem

@@ -1,0 +1,135 @@
+#pragma once
+/// \file The DEM engine: spheres in a box of six walls, stepped by leapfrog (docs/MODEL.md
+/// section 1).
+///
+/// One step: (re)build the Verlet lists if some sphere moved or grew by the margin; contact
+/// forces for every slot (contact law from the table); each sphere sums its slots in a fixed
+/// order, adds its external force (e.g. the fluid's, filled by the caller) and gravity, applies
+/// Cundall damping and advances v(t + dt/2) = v(t - dt/2) + dt F/m, x(t + dt) = x(t) + dt v; the
+/// walls then move by their controls. The trajectory is bit-identical whatever the thread count.
+///
+/// Stability: the kinetic energy is checked every step and the full energy budget (kinetic +
+/// elastic + gravity potential against initial energy + work of walls, external forces and
+/// growth), the overlaps and the finiteness of the state every check_interval steps. A failed
+/// check stops run() with StatusCode::unstable and a message; the state is left as it was after
+/// the last step (finite), for the caller to save.
+
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "dem/broad_phase.hpp"
+#include "dem/contacts.hpp"
+#include "dem/dem_params.hpp"
+#include "dem/walls.hpp"
+#include "particles/material.hpp"
+#include "particles/particle_set.hpp"
+
+#include <cstdint>
+
+namespace p2f::dem {
+
+/// Energy terms [J] and the budget they must stay within.
+struct EnergyBalance {
+  Real kinetic = 0.0;        ///< Translational + rotational, with the half-step velocities.
+  Real elastic = 0.0;        ///< Normal and tangential springs.
+  Real potential = 0.0;      ///< Gravity, relative to the start.
+  Real initial = 0.0;        ///< kinetic + elastic at the start.
+  Real work_in = 0.0;        ///< Work of the walls, the external forces and growth since the start.
+  /// Energy the system holds now.
+  Real total() const { return kinetic + elastic + potential; }
+  /// Energy it may hold at most: dissipation (damping, friction) only lowers it.
+  Real budget() const { return initial + work_in; }
+};
+
+class DemEngine {
+ public:
+  /// Takes the spheres (reordered along a space-filling order for memory locality; ids are
+  /// kept) inside `box`. Mass and inertia are set from the material's density. Throws
+  /// InputError for invalid parameters or a sphere centre outside the box.
+  DemEngine(particles::ParticleSet spheres, const Box& box, const particles::Material& material,
+            const DemParams& params, const WallParams& walls = {});
+
+  /// Advances up to `n_steps` steps; stops early (status unstable) when a check fails.
+  Status run(std::int64_t n_steps, Progress* progress = nullptr);
+  /// Advances one step.
+  Status step();
+
+  const particles::ParticleSet& particles() const { return spheres_; }
+  /// Mutable access, e.g. to fill external_force. Changing positions or radii by hand requires
+  /// invalidate_neighbours().
+  particles::ParticleSet& particles() { return spheres_; }
+  /// Forces a neighbour-list rebuild at the next step.
+  void invalidate_neighbours() { needs_rebuild_ = true; }
+
+  const WallState& walls() const { return walls_; }
+  /// Wall controls; may be changed between steps (e.g. switch a wall to stress control).
+  WallParams& wall_params() { return wall_params_; }
+  const PairContacts& contacts() const { return pairs_; }
+  const WallContacts& wall_contacts() const { return wall_slots_; }
+  const particles::Material& material() const { return material_; }
+  const DemParams& params() const { return params_; }
+
+  /// Sets the sphere-sphere friction angle [rad] (lubrication stage of the packer).
+  void set_friction_angle(Real phi);
+  /// Multiplies every radius by `factor` > 0 (mass x factor^3, inertia x factor^5); the work
+  /// done against the contact forces enters the energy budget.
+  void scale_radii(Real factor);
+
+  /// Time step in use [s].
+  Real time_step() const { return dt_; }
+  /// Critical time step of the current contact network [s] (docs/MODEL.md section 1):
+  /// min_i min(sqrt(m_i / sum K_n), sqrt(I_i / sum K_t l^2)) over spheres with contacts, or the
+  /// P-wave estimate min_i R_i sqrt(rho / E) when there are none.
+  Real critical_time_step() const;
+  Real time() const { return time_; }
+  std::int64_t step_count() const { return step_count_; }
+  std::int64_t n_rebuilds() const { return n_rebuilds_; }
+  const BroadPhaseStats& broad_phase_stats() const { return broad_phase_; }
+  /// Verlet margin [m].
+  Real margin() const { return margin_; }
+  /// Energy terms now (computes the elastic energy: O(contacts)).
+  EnergyBalance energy() const;
+  /// Number of touching sphere-sphere and sphere-wall contacts.
+  std::size_t n_contacts() const;
+  std::size_t n_wall_contacts() const;
+
+ private:
+  void sort_spatially();
+  void rebuild();
+  void update_time_step();
+  void gather_and_integrate();
+  void move_walls();
+  Status check_stability();
+  Real kinetic_energy() const;
+  Real potential_energy() const;
+
+  particles::ParticleSet spheres_;
+  particles::Material material_;
+  DemParams params_;
+  WallParams wall_params_;
+  WallState walls_;
+  PairContacts pairs_;
+  WallContacts wall_slots_;
+  BroadPhaseStats broad_phase_;
+  int threads_ = 1;
+  Real margin_ = 0.0;
+  Real dt_ = 0.0;
+  Real time_ = 0.0;
+  std::int64_t step_count_ = 0;
+  std::int64_t n_rebuilds_ = 0;
+  bool needs_rebuild_ = true;
+  // Verlet reference state: positions and radii at the last rebuild, the largest displacement
+  // plus growth since, and the walls' largest displacement since.
+  std::vector<Vec3> reference_position_;
+  std::vector<Real> reference_radius_;
+  Box reference_box_;
+  Real max_travel_ = 0.0;
+  // Energy accounting.
+  Real initial_energy_ = 0.0;
+  Real initial_potential_ = 0.0;
+  Real work_in_ = 0.0;
+  Real step_kinetic_ = 0.0;    ///< Kinetic energy after the last step.
+  Real step_potential_ = 0.0;  ///< Gravity potential after the last step.
+  bool warned_time_step_ = false;
+};
+
+}  // namespace p2f::dem
