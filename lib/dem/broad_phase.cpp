@@ -60,12 +60,15 @@ std::vector<GridLevel> build_levels(std::span<const Vec3> position, std::span<co
   for (std::size_t i = 0; i < radius.size(); ++i) {
     level_of[i] = static_cast<int>(std::lower_bound(upper.begin(), upper.end(), radius[i]) - upper.begin());
   }
-  constexpr std::int64_t max_cells = std::int64_t{1} << 27;
+  std::vector<std::int64_t> level_count(levels.size(), 0);
+  for (int l : level_of) ++level_count[static_cast<std::size_t>(l)];
   for (std::size_t l = 0; l < levels.size(); ++l) {
     GridLevel& g = levels[l];
+    const std::int64_t max_cells = 8 * level_count[l] + 64;
     g.r_max = upper[l];
     g.h = 2.0 * (g.r_max + margin);
-    // Too many cells (a few spheres spread over a huge region): coarser cells keep memory bounded.
+    // More cells than a few per sphere (spheres spread over a huge region, e.g. after a
+    // blow-up): coarser cells keep the memory and the time bounded.
     for (;;) {
       std::int64_t total = 1;
       for (int a = 0; a < 3; ++a) {

@@ -22,7 +22,7 @@ struct DemParams {
   Real verlet_margin = 0.2;
   /// Contact law.
   ContactLawKind contact_law = ContactLawKind::linear;
-  /// Threads [-]; 0: the OpenMP default. Results do not depend on it.
+  /// Threads [-]; 0: the OpenMP default (1 below 4096 spheres). Results do not depend on it.
   int threads = 0;
   /// Steps between two stability checks (energy budget, overlap, finiteness) [-], >= 1.
   int check_interval = 20;

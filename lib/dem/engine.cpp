@@ -50,7 +50,9 @@ DemEngine::DemEngine(particles::ParticleSet spheres, const Box& box, const parti
                                    spheres_.id[i], x[0], x[1], x[2], spheres_.radius[i]));
     }
   }
-  threads_ = params_.threads > 0 ? params_.threads : omp_get_max_threads();
+  // Below a few thousand spheres a parallel region costs more than it saves; the results do
+  // not depend on the thread count, so the automatic choice is free to differ.
+  threads_ = params_.threads > 0 ? params_.threads : (spheres_.n() < 4096 ? 1 : omp_get_max_threads());
   walls_.box = box;
   spheres_.set_density(material_.density);
   sort_spatially();
@@ -58,9 +60,8 @@ DemEngine::DemEngine(particles::ParticleSet spheres, const Box& box, const parti
   // A force pass without time increment measures the contacts present at the start (their
   // stiffness sets the first time step; their energy is the initial elastic energy).
   const auto& law = detail::kernels_of(params_.contact_law);
-  detail::ForceInput in{spheres_.position, spheres_.velocity, spheres_.angular_velocity, spheres_.radius,
-                        material_.young_modulus, material_.stiffness_ratio, std::tan(material_.friction_angle),
-                        std::tan(wall_params_.friction_angle), 0.0, &walls_.box, &walls_.velocity, threads_};
+  detail::ForceInput in = force_input();
+  in.dt = 0.0;
   law.sphere_sphere(in, pairs_);
   law.sphere_wall(in, wall_slots_);
   update_time_step();
@@ -172,9 +173,7 @@ void DemEngine::update_time_step() {
 Status DemEngine::step() {
   if (needs_rebuild_) rebuild();
   const auto& law = detail::kernels_of(params_.contact_law);
-  const detail::ForceInput in{spheres_.position, spheres_.velocity, spheres_.angular_velocity, spheres_.radius,
-                              material_.young_modulus, material_.stiffness_ratio, std::tan(material_.friction_angle),
-                              std::tan(wall_params_.friction_angle), dt_, &walls_.box, &walls_.velocity, threads_};
+  const detail::ForceInput in = force_input();
   law.sphere_sphere(in, pairs_);
   law.sphere_wall(in, wall_slots_);
   gather_and_integrate();
@@ -382,19 +381,15 @@ void DemEngine::set_friction_angle(Real phi) {
 
 void DemEngine::scale_radii(Real factor) {
   if (!(factor > 0.0 && std::isfinite(factor))) throw RunError(fmt::format("dem: radius factor {} must be > 0", factor));
-  // Work of growth against the normal forces: F_n d(overlap), d(overlap) = dR_i + dR_j; and the
-  // kinetic energy that the added mass carries at unchanged velocities.
-  Real work = 0.0;
-  for (std::size_t s = 0; s < pairs_.size(); ++s) {
-    if (pairs_.overlap[s] <= 0.0) continue;
-    const Real grow = (factor - 1.0) * (spheres_.radius[static_cast<std::size_t>(pairs_.first[s])] +
-                                        spheres_.radius[static_cast<std::size_t>(pairs_.second[s])]);
-    work += pairs_.stiffness[s] * pairs_.overlap[s] * grow;
+  // Growth does work: the normal elastic energy it creates (exact, from the geometry before and
+  // after; the candidate slots hold every pair growth can bring into contact until the next
+  // rebuild) and the kinetic energy the added mass carries at unchanged velocities.
+  if (max_travel_ + (factor - 1.0) * *std::max_element(spheres_.radius.begin(), spheres_.radius.end()) >= margin_) {
+    rebuild();
   }
-  for (std::size_t s = 0; s < wall_slots_.size(); ++s) {
-    if (wall_slots_.overlap[s] > 0.0)
-      work += wall_slots_.stiffness[s] * wall_slots_.overlap[s] * (factor - 1.0) * spheres_.radius[static_cast<std::size_t>(wall_slots_.particle[s])];
-  }
+  const auto& law = detail::kernels_of(params_.contact_law);
+  const detail::ForceInput in = force_input();
+  const Real before = law.normal_energy_now(in, pairs_, wall_slots_);
   const Real f3 = factor * factor * factor;
   Real translational = 0.0, rotational = 0.0;
   for (std::size_t i = 0; i < spheres_.n(); ++i) {
@@ -404,12 +399,19 @@ void DemEngine::scale_radii(Real factor) {
     spheres_.mass[i] *= f3;
     spheres_.inertia[i] *= f3 * factor * factor;
   }
-  work_in_ += work + (f3 - 1.0) * translational + (f3 * factor * factor - 1.0) * rotational;
+  const Real after = law.normal_energy_now(in, pairs_, wall_slots_);
+  work_in_ += (after - before) + (f3 - 1.0) * translational + (f3 * factor * factor - 1.0) * rotational;
   Real travel = 0.0;
   for (std::size_t i = 0; i < spheres_.n(); ++i)
     travel = std::max(travel, (spheres_.position[i] - reference_position_[i]).norm() + (spheres_.radius[i] - reference_radius_[i]));
   max_travel_ = std::max(max_travel_, travel);
   if (max_travel_ >= margin_) needs_rebuild_ = true;
+}
+
+detail::ForceInput DemEngine::force_input() const {
+  return {spheres_.position, spheres_.velocity, spheres_.angular_velocity, spheres_.radius,
+          material_.young_modulus, material_.stiffness_ratio, std::tan(material_.friction_angle),
+          std::tan(wall_params_.friction_angle), dt_, &walls_.box, &walls_.velocity, threads_};
 }
 
 }  // namespace p2f::dem

@@ -20,6 +20,7 @@
 #include "dem/contacts.hpp"
 #include "dem/dem_params.hpp"
 #include "dem/walls.hpp"
+#include "dem/detail/contact_kernels.hpp"
 #include "particles/material.hpp"
 #include "particles/particle_set.hpp"
 
@@ -93,6 +94,7 @@ class DemEngine {
   std::size_t n_wall_contacts() const;
 
  private:
+  detail::ForceInput force_input() const;
   void sort_spatially();
   void rebuild();
   void update_time_step();

@@ -7,6 +7,7 @@
 #include "dem/contact_law.hpp"
 #include "dem/contacts.hpp"
 
+#include <Eigen/Geometry>
 #include <omp.h>
 
 #include <algorithm>
@@ -163,6 +164,27 @@ Real sphere_wall_energy(const WallContacts& c, Real stiffness_ratio) {
   return e;
 }
 
+/// Normal elastic energy [J] of every slot from the current positions and radii (whether or not
+/// a force pass has seen them): the energy growth creates is the difference before and after.
+template <class Law>
+Real geometric_normal_energy(const ForceInput& in, const PairContacts& c, const WallContacts& wc) {
+  Real e = 0.0;
+  for (std::size_t s = 0; s < c.size(); ++s) {
+    const std::size_t i = static_cast<std::size_t>(c.first[s]);
+    const std::size_t j = static_cast<std::size_t>(c.second[s]);
+    const Real ri = in.radius[i], rj = in.radius[j];
+    const Real d = ri + rj - (in.position[j] - in.position[i]).norm();
+    if (d > 0.0) e += Law::normal_energy(Law::normal_stiffness(ri, rj, in.young, d), d);
+  }
+  for (std::size_t s = 0; s < wc.size(); ++s) {
+    const std::size_t i = static_cast<std::size_t>(wc.particle[s]);
+    const int w = wc.wall[s];
+    const Real d = in.radius[i] - wall_sign(w) * (wall_coordinate(w, *in.walls) - in.position[i][wall_axis(w)]);
+    if (d > 0.0) e += Law::normal_energy(Law::wall_normal_stiffness(in.radius[i], in.young, d), d);
+  }
+  return e;
+}
+
 /// One row of the contact-law table: the passes instantiated for a law.
 struct ContactLawKernels {
   const char* name;
@@ -170,6 +192,7 @@ struct ContactLawKernels {
   void (*sphere_wall)(const ForceInput&, WallContacts&);
   Real (*pair_energy)(const PairContacts&, Real stiffness_ratio);
   Real (*wall_energy)(const WallContacts&, Real stiffness_ratio);
+  Real (*normal_energy_now)(const ForceInput&, const PairContacts&, const WallContacts&);
 };
 
 /// The table row of a law.
