@@ -20,13 +20,16 @@
 #include "dem/contacts.hpp"
 #include "dem/dem_params.hpp"
 #include "dem/walls.hpp"
-#include "dem/detail/contact_kernels.hpp"
 #include "particles/material.hpp"
 #include "particles/particle_set.hpp"
 
 #include <cstdint>
 
 namespace p2f::dem {
+
+namespace detail {
+struct ForceInput;
+}
 
 /// Energy terms [J] and the budget they must stay within.
 struct EnergyBalance {

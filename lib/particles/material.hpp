@@ -9,8 +9,10 @@ namespace p2f::particles {
 struct Material {
   /// Grain density rho [kg/m^3] (glass beads: 2500).
   Real density = 2500.0;
-  /// Contact Young's modulus E [Pa]: K_n = 2 E R_i R_j / (R_i + R_j) (eq. 3).
-  Real young_modulus = 1e8;
+  /// Contact Young's modulus E [Pa]: K_n = 2 E R_i R_j / (R_i + R_j) (eq. 3). The default gives
+  /// sigma / E = 1e-3 at the packer's 10 kPa (overlaps ~0.1 % of the radius, docs/MODEL.md
+  /// section 2); the time step grows as 1 / sqrt(E).
+  Real young_modulus = 1e7;
   /// alpha = K_t / K_n [-], in [0, 1].
   Real stiffness_ratio = 0.5;
   /// Contact friction angle phi [rad], in [0, pi/2): |F_t| <= tan(phi) F_n.

@@ -85,7 +85,8 @@ TEST_CASE("dem: servo walls bring a packing to the target stress and the Love-We
   CHECK(m.unbalanced_force < 0.01);
   CHECK(m.coordination > 3.0);
   CHECK(m.porosity < 0.5);
-  CHECK(m.max_overlap_ratio < 0.01);
+  // sigma / E = 1e-3: the strongest force chains overlap by a few percent of the radius.
+  CHECK(m.max_overlap_ratio < 0.05);
 }
 
 TEST_CASE("dem: a run at three times the critical time step stops as unstable, without NaN", "[dem]") {

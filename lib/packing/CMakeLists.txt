@@ -1,0 +1,3 @@
+p2f_add_module(packing
+  SOURCES packer.cpp
+  DEPS p2f::dem)

@@ -1,0 +1,170 @@
+#include "packing/packer.hpp"
+
+#include "core/timer.hpp"
+#include "dem/engine.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace p2f::packing {
+namespace {
+
+enum Stage { growth = 0, lubrication = 1, relaxation = 2 };
+const char* stage_name(Stage s) {
+  return s == growth ? "growth" : (s == lubrication ? "lubrication" : "relaxation");
+}
+
+Real mean_wall_stress(const dem::WallState& w) {
+  Real s = 0.0;
+  for (int k = 0; k < n_walls; ++k) s += w.stress(k);
+  return s / n_walls;
+}
+
+void record(PackHistory& h, const dem::DemMeasures& m, Stage stage, Real friction, Real growth_factor) {
+  h["step"].push_back(static_cast<double>(m.step));
+  h["time"].push_back(m.time);
+  h["stage"].push_back(stage);
+  h["porosity"].push_back(m.porosity);
+  h["friction"].push_back(friction);
+  h["mean_stress"].push_back(m.mean_stress);
+  h["unbalanced_force"].push_back(m.unbalanced_force);
+  h["coordination"].push_back(m.coordination);
+  h["growth_factor"].push_back(growth_factor);
+}
+
+/// The packing at the PSD's own scale: every length divided by the growth factor.
+particles::Packing rescaled(const dem::DemEngine& e, const particles::Packing& cloud, Real growth_factor) {
+  particles::Packing p;
+  p.psd = cloud.psd;
+  const Real s = 1.0 / growth_factor;
+  const Box& box = e.walls().box;
+  p.box = Box{box.lo, box.lo + s * box.size()};
+  const particles::ParticleSet& sp = e.particles();
+  for (std::size_t i = 0; i < sp.n(); ++i)
+    p.spheres.add(box.lo + s * (sp.position[i] - box.lo), s * sp.radius[i], 0.0, sp.id[i]);
+  return p;
+}
+
+}  // namespace
+
+void PackParams::validate() const {
+  auto v = [](Real x) { return fmt::format("{}", x); };
+  if (!(target_porosity > 0.0 && target_porosity < 1.0))
+    throw input_error({}, "pack.target_porosity", v(target_porosity), "must be in (0, 1)");
+  if (!(porosity_tolerance > 0.0 && porosity_tolerance < 0.1))
+    throw input_error({}, "pack.porosity_tolerance", v(porosity_tolerance), "must be in (0, 0.1)");
+  if (!(target_stress > 0.0 && std::isfinite(target_stress)))
+    throw input_error({}, "pack.target_stress", v(target_stress), "must be finite and > 0");
+  if (!(friction_factor > 0.0 && friction_factor < 1.0))
+    throw input_error({}, "pack.friction_factor", v(friction_factor), "must be in (0, 1)");
+  if (lubrication_interval < 1)
+    throw input_error({}, "pack.lubrication_interval", fmt::format("{}", lubrication_interval), "must be >= 1");
+  if (growth_interval < 1)
+    throw input_error({}, "pack.growth_interval", fmt::format("{}", growth_interval), "must be >= 1");
+  if (!(max_unbalanced_force > 0.0 && max_unbalanced_force < 1.0))
+    throw input_error({}, "pack.max_unbalanced_force", v(max_unbalanced_force), "must be in (0, 1)");
+  if (history_interval < 1)
+    throw input_error({}, "pack.history_interval", fmt::format("{}", history_interval), "must be >= 1");
+  if (max_steps < 1) throw input_error({}, "pack.max_steps", fmt::format("{}", max_steps), "must be >= 1");
+}
+
+PackResult pack(const particles::Packing& cloud, const particles::Material& material,
+                const dem::DemParams& dem_params, const PackParams& params, Progress* progress) {
+  params.validate();
+  Stopwatch clock;
+  dem::DemEngine e(cloud.spheres, cloud.box, material, dem_params);
+  PackResult result;
+  const Real goal = params.target_stress;
+  const Real fast_rate = 2.0 * goal / material.young_modulus;
+  const Real slow_rate = 0.1 * fast_rate;
+  const Real start_porosity = dem::measure(e).porosity;
+  Real mu = std::tan(material.friction_angle);
+  Real growth_factor = 1.0;
+  bool goal_reached = false;
+  bool friction_exhausted = false;
+  Stage stage = growth;
+  std::int64_t stage_start = 0;
+  dem::DemMeasures m = dem::measure(e);
+  while (true) {
+    if (e.step_count() >= params.max_steps) {
+      throw RunError(fmt::format("pack: no stable packing after pack.max_steps = {} steps ({} stage, porosity "
+                                 "{:.4f}, friction {:.4g}, mean stress {:.4g} Pa, unbalanced force {:.3g})",
+                                 params.max_steps, stage_name(stage), m.porosity, mu, m.mean_stress, m.unbalanced_force));
+    }
+    if (e.step_count() % params.growth_interval == 0) {
+      // The growth law (docs/MODEL.md section 2), applied once per growth interval.
+      const Real sigma = mean_wall_stress(e.walls());
+      const Real rate = (goal_reached ? slow_rate : fast_rate) * static_cast<Real>(params.growth_interval);
+      const Real factor = 1.0 + std::clamp((goal - sigma) / goal, -1.0, 1.0) * rate;
+      e.scale_radii(factor);
+      growth_factor *= factor;
+    }
+    const Status s = e.step();
+    if (!s.ok()) throw RunError("pack: " + s.message);
+    const std::int64_t step = e.step_count();
+    const bool at_history = step % params.history_interval == 0;
+    const bool at_lubrication = stage == lubrication && step - stage_start >= params.lubrication_interval &&
+                                (step - stage_start) % 50 == 0;
+    if (!at_history && !at_lubrication && step % 50 != 0) continue;
+    m = dem::measure(e);
+    if (at_history) record(result.history, m, stage, mu, growth_factor);
+    const Real stress_error = std::abs(m.mean_stress - goal) / goal;
+    if (!goal_reached && stress_error < 0.05) goal_reached = true;
+    if (progress) {
+      const Real done = (start_porosity - m.porosity) / std::max(start_porosity - params.target_porosity, 1e-6);
+      progress->update(static_cast<std::int64_t>(1000.0 * std::clamp(done, 0.0, 1.0)));
+    }
+    if (stage == growth && goal_reached && stress_error < 0.05 && m.unbalanced_force < params.max_unbalanced_force) {
+      spdlog::info("pack: growth done at step {}: porosity {:.4f}, Z {:.2f}, growth factor {:.4f}", step, m.porosity,
+                   m.coordination, growth_factor);
+      stage = m.porosity <= params.target_porosity + params.porosity_tolerance ? relaxation : lubrication;
+      result.friction_angle = material.friction_angle;
+      stage_start = step;
+    } else if (at_lubrication) {
+      // The porosity is judged on a packing near equilibrium (the friction step waits, up to
+      // four intervals, for the unbalanced force to come down), so that relaxing afterwards
+      // changes it little.
+      const bool settled = m.unbalanced_force < 2.0 * params.max_unbalanced_force ||
+                           step - stage_start >= 4 * params.lubrication_interval;
+      if (!settled) continue;
+      stage_start = step;
+      if (m.porosity <= params.target_porosity + params.porosity_tolerance) {
+        // The material's friction comes back for the relaxation: it locks the structure (the
+        // porosity then hardly moves) and is the friction the sample has in later stages.
+        stage = relaxation;
+        result.friction_angle = std::atan(mu);
+        spdlog::info("pack: porosity {:.4f} reached at step {} with friction {:.4g}; relaxing", m.porosity, step, mu);
+        mu = std::tan(material.friction_angle);
+      } else if (mu < 1e-2) {
+        mu = 0.0;
+        friction_exhausted = true;
+        stage = relaxation;
+      } else {
+        mu *= params.friction_factor;
+      }
+      e.set_friction_angle(std::atan(mu));
+    } else if (stage == relaxation && stress_error < 0.01 && m.unbalanced_force < params.max_unbalanced_force) {
+      break;
+    }
+  }
+  record(result.history, m, stage, mu, growth_factor);
+  result.final_measures = m;
+  result.growth_factor = growth_factor;
+  result.steps = e.step_count();
+  result.rebuilds = e.n_rebuilds();
+  result.packing = rescaled(e, cloud, growth_factor);
+  result.packing.target_porosity = params.target_porosity;
+  if (friction_exhausted && m.porosity > params.target_porosity + params.porosity_tolerance) {
+    result.status = {StatusCode::not_converged,
+                     fmt::format("pack: the target porosity {} is unreachable for this size distribution: "
+                                 "frictionless, the packing stops at {:.4f} (stable, mean stress {:.4g} Pa)",
+                                 params.target_porosity, m.porosity, m.mean_stress)};
+  }
+  result.wall_seconds = clock.seconds();
+  return result;
+}
+
+}  // namespace p2f::packing

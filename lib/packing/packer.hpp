@@ -1,0 +1,90 @@
+#pragma once
+/// \file Growth-and-lubrication packing generator (docs/MODEL.md section 2; the paper's
+/// Section 2.2; Chareyre et al. 2002).
+///
+/// From a loose cloud in a box of fixed walls:
+/// 1. growth: every sphere's radius is multiplied by m = 1 + (sigma_goal - sigma)/sigma_goal r
+///    every growth_interval steps, sigma the mean wall stress and r = 2 sigma_goal / E until the
+///    goal is first reached, 0.2 sigma_goal / E after; the contact friction stays at the
+///    material's (high) value until sigma is within 5 % of the goal and the unbalanced force is
+///    below max_unbalanced_force;
+/// 2. lubrication: the friction coefficient tan(phi) is multiplied by friction_factor every
+///    lubrication_interval steps while growth keeps the stress; the packing compacts;
+/// 3. when the porosity is at the target, the material's friction is restored (it locks the
+///    structure, so the porosity hardly moves, and it is the sample's friction in later stages)
+///    and the packing relaxes until the stress is within 1 % of the goal and the unbalanced force
+///    is below max_unbalanced_force. If the friction has reached zero and the porosity is still above the
+///    target, the packing relaxes and the result says the target is unreachable.
+/// The packing is finally scaled back homothetically so that its radii are the PSD's own (the
+/// linear contact law makes stresses invariant under that scaling; K* is too).
+
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "dem/dem_params.hpp"
+#include "dem/measures.hpp"
+#include "particles/material.hpp"
+#include "particles/packing.hpp"
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace p2f::packing {
+
+/// Parameters of the packer (YAML section `pack`).
+struct PackParams {
+  /// Porosity to reach [-], in (0, 1).
+  Real target_porosity = 0.38;
+  /// Accepted distance to the target [-], > 0: friction stops decreasing once the porosity is
+  /// below target + tolerance.
+  Real porosity_tolerance = 0.002;
+  /// Mean stress held during growth and lubrication [Pa], > 0 (sigma / E ~ 1e-4 .. 1e-3 keeps
+  /// overlaps small).
+  Real target_stress = 1e4;
+  /// Factor on tan(phi) at each lubrication step [-], in (0, 1).
+  Real friction_factor = 0.95;
+  /// Steps between two friction decreases [-], >= 1.
+  std::int64_t lubrication_interval = 300;
+  /// Steps between two growth updates [-], >= 1.
+  std::int64_t growth_interval = 5;
+  /// Unbalanced force below which the packing counts as stable [-], > 0.
+  Real max_unbalanced_force = 0.01;
+  /// Steps between two history rows [-], >= 1.
+  std::int64_t history_interval = 100;
+  /// Give up (RunError with what was reached) after this many steps [-], >= 1.
+  std::int64_t max_steps = 5'000'000;
+
+  /// Throws InputError (without location) naming the first rule broken.
+  void validate() const;
+};
+
+/// Column-wise history (same shape as io::History): step, time, stage (0 growth, 1 lubrication,
+/// 2 relaxation), porosity, friction (tan phi), mean_stress, unbalanced_force, coordination,
+/// growth_factor.
+using PackHistory = std::map<std::string, std::vector<double>>;
+
+/// What the packer produced.
+struct PackResult {
+  particles::Packing packing;    ///< At the PSD's scale, walls at the final box.
+  PackHistory history;
+  /// ok, or not_converged when the target porosity is unreachable (the packing is then the
+  /// densest one reached, frictionless).
+  Status status;
+  dem::DemMeasures final_measures;  ///< Of the packing before the homothetic scaling.
+  Real growth_factor = 1.0;     ///< Final radius / cloud radius [-].
+  /// Friction angle at which the target porosity was reached [rad]; the packing itself ends at
+  /// the material's friction (restored for the relaxation) unless the target was unreachable.
+  Real friction_angle = 0.0;
+  std::int64_t steps = 0;
+  std::int64_t rebuilds = 0;
+  Real wall_seconds = 0.0;
+};
+
+/// Packs the cloud. `material.friction_angle` is the initial (high) friction. Throws
+/// InputError for invalid parameters, RunError when max_steps is exceeded or the DEM becomes
+/// unstable (the message says where it stopped).
+PackResult pack(const particles::Packing& cloud, const particles::Material& material,
+                const dem::DemParams& dem, const PackParams& params, Progress* progress = nullptr);
+
+}  // namespace p2f::packing
