@@ -24,6 +24,9 @@ Scenario read_scenario(const detail::YamlDocument& document) {
   detail::MapReader root(document.root, "", context);
   read_into(root, "psd", s.psd);
   read_into(root, "cloud", s.cloud);
+  read_into(root, "material", s.material);
+  read_into(root, "dem", s.dem);
+  read_into(root, "pack", s.pack);
   read_into(root, "output", s.output);
   root.finish();
   s.source = document.file;

@@ -4,10 +4,16 @@
 /// Top-level YAML keys (docs/config.md documents every key):
 ///   psd:    particles::PsdParams
 ///   cloud:  particles::LooseCloudParams
+///   material: particles::Material
+///   dem:    dem::DemParams
+///   pack:   packing::PackParams
 ///   output: io::OutputParams
 
 #include "core/error.hpp"
+#include "dem/dem_params.hpp"
 #include "io/output_params.hpp"
+#include "packing/packer.hpp"
+#include "particles/material.hpp"
 #include "particles/loose_cloud.hpp"
 #include "particles/psd.hpp"
 
@@ -20,6 +26,9 @@ namespace p2f::config {
 struct Scenario {
   particles::PsdParams psd;
   particles::LooseCloudParams cloud;
+  particles::Material material;
+  dem::DemParams dem;
+  packing::PackParams pack;
   io::OutputParams output;
 
   std::string source;         ///< File the scenario came from ("<string>" when parsed from text).

@@ -88,11 +88,14 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
   Stage stage = growth;
   std::int64_t stage_start = 0;
   dem::DemMeasures m = dem::measure(e);
+  record(result.history, m, stage, mu, growth_factor);
   while (true) {
     if (e.step_count() >= params.max_steps) {
-      throw RunError(fmt::format("pack: no stable packing after pack.max_steps = {} steps ({} stage, porosity "
-                                 "{:.4f}, friction {:.4g}, mean stress {:.4g} Pa, unbalanced force {:.3g})",
-                                 params.max_steps, stage_name(stage), m.porosity, mu, m.mean_stress, m.unbalanced_force));
+      result.status = {StatusCode::not_converged,
+                       fmt::format("pack: no stable packing after pack.max_steps = {} steps ({} stage, porosity "
+                                   "{:.4f}, friction {:.4g}, mean stress {:.4g} Pa, unbalanced force {:.3g})",
+                                   params.max_steps, stage_name(stage), m.porosity, mu, m.mean_stress, m.unbalanced_force)};
+      break;
     }
     if (e.step_count() % params.growth_interval == 0) {
       // The growth law (docs/MODEL.md section 2), applied once per growth interval.
@@ -103,7 +106,11 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
       growth_factor *= factor;
     }
     const Status s = e.step();
-    if (!s.ok()) throw RunError("pack: " + s.message);
+    if (!s.ok()) {
+      result.status = {s.code, fmt::format("pack: {} stage: {}", stage_name(stage), s.message)};
+      m = dem::measure(e);
+      break;
+    }
     const std::int64_t step = e.step_count();
     const bool at_history = step % params.history_interval == 0;
     const bool at_lubrication = stage == lubrication && step - stage_start >= params.lubrication_interval &&
@@ -120,7 +127,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
     if (stage == growth && goal_reached && stress_error < 0.05 && m.unbalanced_force < params.max_unbalanced_force) {
       spdlog::info("pack: growth done at step {}: porosity {:.4f}, Z {:.2f}, growth factor {:.4f}", step, m.porosity,
                    m.coordination, growth_factor);
-      stage = m.porosity <= params.target_porosity + params.porosity_tolerance ? relaxation : lubrication;
+      stage = m.porosity <= params.target_porosity + 0.5 * params.porosity_tolerance ? relaxation : lubrication;
       result.friction_angle = material.friction_angle;
       stage_start = step;
     } else if (at_lubrication) {
@@ -131,7 +138,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
                            step - stage_start >= 4 * params.lubrication_interval;
       if (!settled) continue;
       stage_start = step;
-      if (m.porosity <= params.target_porosity + params.porosity_tolerance) {
+      if (m.porosity <= params.target_porosity + 0.5 * params.porosity_tolerance) {
         // The material's friction comes back for the relaxation: it locks the structure (the
         // porosity then hardly moves) and is the friction the sample has in later stages.
         stage = relaxation;
@@ -140,6 +147,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
         mu = std::tan(material.friction_angle);
       } else if (mu < 1e-2) {
         mu = 0.0;
+        result.friction_angle = 0.0;
         friction_exhausted = true;
         stage = relaxation;
       } else {
@@ -157,7 +165,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
   result.rebuilds = e.n_rebuilds();
   result.packing = rescaled(e, cloud, growth_factor);
   result.packing.target_porosity = params.target_porosity;
-  if (friction_exhausted && m.porosity > params.target_porosity + params.porosity_tolerance) {
+  if (result.status.ok() && friction_exhausted && m.porosity > params.target_porosity + params.porosity_tolerance) {
     result.status = {StatusCode::not_converged,
                      fmt::format("pack: the target porosity {} is unreachable for this size distribution: "
                                  "frictionless, the packing stops at {:.4f} (stable, mean stress {:.4g} Pa)",

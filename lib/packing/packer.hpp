@@ -37,7 +37,7 @@ struct PackParams {
   /// Porosity to reach [-], in (0, 1).
   Real target_porosity = 0.38;
   /// Accepted distance to the target [-], > 0: friction stops decreasing once the porosity is
-  /// below target + tolerance.
+  /// below target + tolerance / 2 (the relaxation that follows compacts a little further).
   Real porosity_tolerance = 0.002;
   /// Mean stress held during growth and lubrication [Pa], > 0 (sigma / E ~ 1e-4 .. 1e-3 keeps
   /// overlaps small).
@@ -68,8 +68,9 @@ using PackHistory = std::map<std::string, std::vector<double>>;
 struct PackResult {
   particles::Packing packing;    ///< At the PSD's scale, walls at the final box.
   PackHistory history;
-  /// ok, or not_converged when the target porosity is unreachable (the packing is then the
-  /// densest one reached, frictionless).
+  /// ok; not_converged when the target porosity is unreachable (the packing is then the
+  /// densest one reached, frictionless and stable) or max_steps ran out; unstable when the DEM
+  /// diverged. The packing is the state reached in every case.
   Status status;
   dem::DemMeasures final_measures;  ///< Of the packing before the homothetic scaling.
   Real growth_factor = 1.0;     ///< Final radius / cloud radius [-].
@@ -82,8 +83,7 @@ struct PackResult {
 };
 
 /// Packs the cloud. `material.friction_angle` is the initial (high) friction. Throws
-/// InputError for invalid parameters, RunError when max_steps is exceeded or the DEM becomes
-/// unstable (the message says where it stopped).
+/// InputError for invalid parameters; every numerical outcome is in the result's status.
 PackResult pack(const particles::Packing& cloud, const particles::Material& material,
                 const dem::DemParams& dem, const PackParams& params, Progress* progress = nullptr);
 

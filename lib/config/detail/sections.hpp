@@ -4,7 +4,10 @@
 /// A new module's Params gets an overload here, defined in `<module>_sections.cpp`.
 
 #include "config/detail/map_reader.hpp"
+#include "dem/dem_params.hpp"
 #include "io/output_params.hpp"
+#include "packing/packer.hpp"
+#include "particles/material.hpp"
 #include "particles/loose_cloud.hpp"
 #include "particles/psd.hpp"
 
@@ -14,6 +17,12 @@ namespace p2f::config::detail {
 void read_section(MapReader& r, particles::PsdParams& p);
 /// YAML section `cloud` (docs/config.md).
 void read_section(MapReader& r, particles::LooseCloudParams& p);
+/// YAML section `material` (docs/config.md).
+void read_section(MapReader& r, particles::Material& p);
+/// YAML section `dem` (docs/config.md).
+void read_section(MapReader& r, dem::DemParams& p);
+/// YAML section `pack` (docs/config.md).
+void read_section(MapReader& r, packing::PackParams& p);
 /// YAML section `output` (docs/config.md).
 void read_section(MapReader& r, io::OutputParams& p);
 

@@ -144,7 +144,7 @@ TEST_CASE("config: resolved_key_paths lists every setting in order", "[config]")
             "psd.kind", "psd.diameter", "psd.fine_mass_ratio", "psd.fine_diameter_min",
             "psd.fine_diameter_max", "psd.coarse_diameter_min", "psd.coarse_diameter_max",
             "psd.sieve_diameters", "psd.sieve_passing", "cloud.n", "cloud.porosity", "cloud.aspect",
-            "cloud.seed", "output.directory", "output.name", "output.write_text"});
+            "cloud.seed", "material.density", "material.young_modulus", "material.stiffness_ratio", "material.friction_angle", "dem.time_step", "dem.time_step_safety", "dem.damping", "dem.gravity", "dem.verlet_margin", "dem.contact_law", "dem.threads", "dem.check_interval", "dem.max_overlap_ratio", "pack.target_porosity", "pack.porosity_tolerance", "pack.target_stress", "pack.friction_factor", "pack.lubrication_interval", "pack.growth_interval", "pack.max_unbalanced_force", "pack.history_interval", "pack.max_steps", "output.directory", "output.name", "output.write_text"});
 }
 
 TEST_CASE("config: docs/config.md documents every resolved key", "[config]") {
@@ -162,7 +162,7 @@ TEST_CASE("config: an unknown top-level key is rejected with a suggestion", "[co
   CHECK(error_of("psd:\n  kind: sieve\n  sieve_diameters: [1 mm, 2 mm]\n  sieve_passing: [0, 1]\n"
                  "clod:\n  n: 3\n") == "case.yaml:5:1: clod (unknown key; did you mean 'cloud'?)");
   CHECK(error_of("solver: {}\n") ==
-        "case.yaml:1:1: solver (unknown key; expected one of psd, cloud, output)");
+        "case.yaml:1:1: solver (unknown key; expected one of psd, cloud, material, dem, pack, output)");
 }
 
 TEST_CASE("config: a scenario that is not a mapping is rejected", "[config]") {
@@ -210,4 +210,23 @@ TEST_CASE("config: an empty file uses every default and messages name the file",
   CHECK(s.source == empty);
   CHECK_THROWS_WITH(load_scenario(bad), bad + ":2:6: cloud.n = -5 (must be >= 1)");
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("config: material, dem and pack sections read angles, units and limits", "[config]") {
+  const Scenario s = parse_scenario("material:\n  friction_angle: 20 deg\n  young_modulus: 50 MPa\n"
+                                    "dem:\n  gravity: [0, 0, -9.81]\n  damping: 0.4\n"
+                                    "pack:\n  target_porosity: 0.35\n  target_stress: 20 kPa\n",
+                                    "case.yaml");
+  CHECK(s.material.friction_angle == Catch::Detail::Approx(20.0 * 3.141592653589793 / 180.0).epsilon(1e-15));
+  CHECK(s.material.young_modulus == 5e7);
+  CHECK(s.dem.gravity[2] == -9.81);
+  CHECK(s.dem.damping == 0.4);
+  CHECK(s.pack.target_porosity == 0.35);
+  CHECK(s.pack.target_stress == 2e4);
+  CHECK_THROWS_WITH(parse_scenario("material:\n  friction_angle: 95 deg\n", "case.yaml"),
+                    Catch::Contains("case.yaml:2:19: material.friction_angle"));
+  CHECK_THROWS_WITH(parse_scenario("dem:\n  time_step: 1 kg\n", "case.yaml"),
+                    Catch::Contains("case.yaml:2:14: dem.time_step = 1 kg (expected a time [s]"));
+  CHECK_THROWS_WITH(parse_scenario("pack:\n  friction_factor: 1.2\n", "case.yaml"),
+                    Catch::Contains("case.yaml:2:20: pack.friction_factor = 1.2"));
 }

@@ -1,0 +1,115 @@
+// The growth-and-lubrication packer (docs/MODEL.md section 2) on 300-2000 spheres.
+#include "packing/packer.hpp"
+#include "particles/loose_cloud.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace p2f;
+using Catch::Detail::Approx;
+
+namespace {
+
+particles::Packing cloud(std::int64_t n, Real fine_mass_ratio, std::uint64_t seed = 1) {
+  particles::PsdParams psd;
+  if (fine_mass_ratio >= 0.0) {
+    psd.kind = particles::PsdKind::bidisperse;
+    psd.fine_mass_ratio = fine_mass_ratio;
+  }
+  particles::LooseCloudParams c;
+  c.n = n;
+  c.seed = seed;
+  return particles::make_loose_cloud(psd, c);
+}
+
+packing::PackResult run(const particles::Packing& c, Real target, int threads = 0) {
+  packing::PackParams p;
+  p.target_porosity = target;
+  dem::DemParams d;
+  d.threads = threads;
+  return packing::pack(c, particles::Material{}, d, p);
+}
+
+/// Mass fraction of spheres below the geometric mean of the extreme diameters (the fine class).
+Real fine_fraction(const particles::ParticleSet& s) {
+  const auto [lo, hi] = std::minmax_element(s.radius.begin(), s.radius.end());
+  const Real cut = std::sqrt(*lo * *hi);
+  Real fine = 0.0, total = 0.0;
+  for (Real r : s.radius) {
+    const Real m = r * r * r;
+    total += m;
+    if (r < cut) fine += m;
+  }
+  return fine / total;
+}
+
+}  // namespace
+
+TEST_CASE("pack: a monodisperse packing reaches its target porosity, stable and barely overlapping", "[pack]") {
+  const particles::Packing c = cloud(1000, -1.0);
+  const packing::PackResult r = run(c, 0.43);
+  INFO(r.status.message);
+  REQUIRE(r.status.ok());
+  const Real n = particles::porosity(r.packing);
+  // 0.002: the tolerance (the packer stops lubricating at target + 0.001).
+  CHECK(n == Approx(0.43).margin(0.002));
+  CHECK(r.final_measures.porosity == Approx(n).margin(1e-9));  // scaling back changes nothing
+  CHECK(r.final_measures.unbalanced_force < 0.01);
+  CHECK(r.final_measures.mean_stress == Approx(1e4).epsilon(0.01));
+  // sigma / E = 1e-3: the largest overlap stays below 5 % of the radius.
+  CHECK(r.final_measures.max_overlap_ratio < 0.05);
+  // Back at the PSD's scale.
+  CHECK(r.packing.spheres.radius[0] == Approx(0.5e-3).epsilon(1e-12));
+  CHECK(r.packing.target_porosity == 0.43);
+  REQUIRE(r.history.at("porosity").size() > 10);
+  CHECK(r.history.at("porosity").front() == Approx(0.7).margin(1e-6));  // the cloud, step 0
+  CHECK(r.history.at("friction").back() == Approx(std::tan(particles::Material{}.friction_angle)));
+  CHECK(r.history.at("step").size() == r.history.at("coordination").size());
+}
+
+TEST_CASE("pack: the paper's bi-disperse mixture keeps its mass fractions and reaches the porosity", "[pack]") {
+  const particles::Packing c = cloud(2000, 0.3);
+  const packing::PackResult r = run(c, 0.36);
+  INFO(r.status.message);
+  REQUIRE(r.status.ok());
+  CHECK(particles::porosity(r.packing) == Approx(0.36).margin(0.002));
+  // Growth is homothetic: the mass fractions are the cloud's, which are the PSD's to within one
+  // coarse sphere (~3 % of the mass at N = 2000, M = 0.3).
+  CHECK(fine_fraction(r.packing.spheres) == Approx(fine_fraction(c.spheres)).epsilon(1e-12));
+  CHECK(fine_fraction(c.spheres) == Approx(0.3).margin(0.03));
+  CHECK(r.final_measures.unbalanced_force < 0.01);
+  CHECK(r.final_measures.max_overlap_ratio < 0.1);
+}
+
+TEST_CASE("pack: the same seed gives the same packing, whatever the thread count", "[pack]") {
+  const packing::PackResult a = run(cloud(300, -1.0, 9), 0.45, 1);
+  const packing::PackResult b = run(cloud(300, -1.0, 9), 0.45, 2);
+  REQUIRE(a.status.ok());
+  REQUIRE(a.packing.spheres.n() == b.packing.spheres.n());
+  CHECK(a.steps == b.steps);
+  CHECK(a.packing.spheres.position == b.packing.spheres.position);
+  CHECK(a.packing.spheres.radius == b.packing.spheres.radius);
+  const packing::PackResult other = run(cloud(300, -1.0, 10), 0.45, 1);
+  CHECK(other.packing.spheres.position != a.packing.spheres.position);
+}
+
+TEST_CASE("pack: an unreachable porosity stops with friction zero and says what was reached", "[pack]") {
+  const packing::PackResult r = run(cloud(400, -1.0), 0.25);
+  CHECK(r.status.code == StatusCode::not_converged);
+  CHECK_THAT(r.status.message, Catch::Contains("unreachable") && Catch::Contains("0.25"));
+  CHECK(r.friction_angle == 0.0);
+  const Real reached = particles::porosity(r.packing);
+  CHECK(reached > 0.3);
+  CHECK(reached < 0.45);
+  CHECK(r.final_measures.unbalanced_force < 0.01);
+}
+
+TEST_CASE("pack: parameters out of range are input errors naming the key", "[pack]") {
+  packing::PackParams p;
+  p.friction_factor = 1.0;
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("pack.friction_factor = 1") && Catch::Contains("(0, 1)"));
+  p = {};
+  p.target_porosity = 0.0;
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("pack.target_porosity"));
+}
