@@ -1,4 +1,5 @@
-# pore2field example scenario: a loose bi-disperse cloud of 2000 spheres.
+# pore2field example scenario: 2000 spheres of the paper's bi-disperse mixture (M = 0.3),
+# packed by growth and lubrication to a porosity of 0.37.
 #
 #   pore2field validate config/default.yaml             # check it
 #   pore2field validate --resolved config/default.yaml  # every setting, defaults filled in
@@ -20,6 +21,16 @@ cloud:                        # loose random cloud, the packer's starting point
   porosity: 0.7               # in (0.5, 1)
   aspect: [1, 1, 1]           # box edge ratios x:y:z
   seed: 1                     # random generator seed
+
+material:                     # glass beads, soft contacts (sigma / E = 1e-3 at 10 kPa)
+  density: 2500 kg/m^3
+  young_modulus: 10 MPa
+  stiffness_ratio: 0.5        # K_t / K_n
+  friction_angle: 30 deg      # the packer's initial friction, restored at the end
+
+pack:                         # growth and lubrication (docs/MODEL.md section 2)
+  target_porosity: 0.37
+  target_stress: 10 kPa       # mean stress held while the friction decreases
 
 output:
   directory: p2f_out          # created when missing

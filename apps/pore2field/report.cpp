@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace p2f::app {
 
@@ -34,6 +35,27 @@ std::string packing_summary(const particles::Packing& p) {
                        mass_fraction_finer(d, std::sqrt(*dmin * *dmax) * (1 + 1e-12)),
                        p.psd.fine_mass_ratio);
   }
+  return out;
+}
+
+std::string pack_report(const packing::PackResult& r, const particles::Packing& cloud) {
+  const dem::DemMeasures& m = r.final_measures;
+  std::string out;
+  auto row = [&](const char* name, const std::string& value) { out += fmt::format("  {:<24} {}\n", name, value); };
+  row("cloud porosity", fmt::format("{:.4f}", particles::porosity(cloud)));
+  row("growth factor", fmt::format("{:.5f} (final radius / cloud radius; the packing is scaled back to the PSD)",
+                                   r.growth_factor));
+  row("friction at target", fmt::format("{:.3f} deg (tan = {:.4g})", r.friction_angle * 180.0 / std::numbers::pi,
+                                        std::tan(r.friction_angle)));
+  row("mean stress", fmt::format("{:.5g} Pa (walls {:.5g} .. {:.5g} Pa)", m.mean_stress,
+                                 *std::min_element(m.wall_stress.begin(), m.wall_stress.end()),
+                                 *std::max_element(m.wall_stress.begin(), m.wall_stress.end())));
+  row("unbalanced force", fmt::format("{:.3g}", m.unbalanced_force));
+  row("coordination", fmt::format("{:.3f} (mechanical {:.3f})", m.coordination, m.mechanical_coordination));
+  row("largest overlap", fmt::format("{:.3g} x the smaller radius", m.max_overlap_ratio));
+  row("steps", fmt::format("{} ({} neighbour rebuilds)", r.steps, r.rebuilds));
+  row("packing time", fmt::format("{:.2f} s ({:.3g} particle-steps/s)", r.wall_seconds,
+                                  static_cast<double>(r.steps) * static_cast<double>(cloud.spheres.n()) / r.wall_seconds));
   return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// \file Human-readable summaries printed by the subcommands.
 
+#include "packing/packer.hpp"
 #include "particles/packing.hpp"
 
 #include <string>
@@ -9,5 +10,8 @@ namespace p2f::app {
 
 /// Table of a packing's counts, box, porosity and size statistics.
 std::string packing_summary(const particles::Packing& packing);
+
+/// Table of what the packer did: growth factor, friction, stress, stability, steps, speed.
+std::string pack_report(const packing::PackResult& result, const particles::Packing& cloud);
 
 }  // namespace p2f::app

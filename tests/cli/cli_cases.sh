@@ -31,6 +31,8 @@ psd:
 cloud:
   n: 300
   seed: 4
+pack:
+  target_porosity: 0.47
 output:
   directory: out
   name: small
@@ -93,7 +95,25 @@ case "$case_name" in
   pack_writes_packing)
     small_case
     run_p2f 0 pack small.yaml -o p.h5
-    [ -s p.h5 ] && [ -s p.xdmf ] || fail "pack did not write p.h5 and p.xdmf" ;;
+    [ -s p.h5 ] && [ -s p.xdmf ] || fail "pack did not write p.h5 and p.xdmf"
+    contains "growth factor"; contains "unbalanced force"; contains "target porosity"
+    run_p2f 0 info p.h5
+    contains "history/"; contains "unbalanced_force" ;;
+  pack_unreachable_porosity)
+    small_case
+    sed -i 's/target_porosity: 0.47/target_porosity: 0.2/' small.yaml
+    run_p2f 1 pack small.yaml -o p.h5
+    contains "unreachable"; contains "0.2"
+    [ -s p.h5 ] || fail "the densest packing reached was not written" ;;
+  config_examples_run)
+    # Every file in config/ runs, shortened to a few hundred spheres.
+    for f in "$src"/config/*.yaml; do
+      # (400 spheres jam looser than the full sample: the target is relaxed to 0.47.)
+      sed -e 's/^\(  n:\) *[0-9]*/\1 400/' -e 's/^\(  directory:\).*/\1 out/' \
+          -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.47/' "$f" > short.yaml
+      run_p2f 0 validate short.yaml
+      run_p2f 0 pack short.yaml -o "p_$(basename "$f" .yaml).h5"
+    done ;;
   info_describes_packing)
     small_case
     run_p2f 0 pack small.yaml -o p.h5
