@@ -16,7 +16,9 @@ function(p2f_apply_common target)
   endif()
   if(P2F_SANITIZE)
     string(REPLACE ";" "," _san "${P2F_SANITIZE}")
-    target_compile_options(${target} PUBLIC -fsanitize=${_san} -fno-omit-frame-pointer)
+    # -O1: the sanitizers' recommended level; at -O0 the Eigen-heavy DEM and PFV tests run
+    # tens of times slower than the checks need.
+    target_compile_options(${target} PUBLIC -fsanitize=${_san} -fno-omit-frame-pointer -O1)
     target_link_options(${target} PUBLIC -fsanitize=${_san})
   endif()
 endfunction()

@@ -105,6 +105,16 @@ case "$case_name" in
     run_p2f 1 pack small.yaml -o p.h5
     contains "unreachable"; contains "0.2"
     [ -s p.h5 ] || fail "the densest packing reached was not written" ;;
+  pack_unstable_time_step)
+    # Ten times the critical step: the run stops as unstable with a message, exit 1, and the
+    # state reached is kept beside the requested file, never in it.
+    small_case
+    printf 'dem:\n  time_step: 2e-5 s\n' >> small.yaml
+    run_p2f 1 pack small.yaml -o p.h5
+    contains "unstable"; contains "critical"
+    [ -s p_failed.h5 ] || fail "no p_failed.h5 with the diverged state"
+    [ -e p.h5 ] && fail "p.h5 written for a diverged run"
+    true ;;
   config_examples_run)
     # Every file in config/ runs, shortened to a few hundred spheres.
     for f in "$src"/config/*.yaml; do

@@ -66,11 +66,15 @@ void sphere_sphere_forces(const ForceInput& in, PairContacts& c) {
     const Real ri = in.radius[i], rj = in.radius[j];
     const Real d2 = dx.squaredNorm();
     if (d2 >= (ri + rj) * (ri + rj)) {
-      c.overlap[s] = (ri + rj) - std::sqrt(d2);
-      c.shear[s].setZero();
-      c.stiffness[s] = 0.0;
-      c.force[s].setZero();
-      c.moment[s].setZero();
+      // Apart: a slot that was touching is cleared once; one already apart stays zero (most
+      // candidate slots, so they cost one distance and no writes).
+      if (c.overlap[s] > 0.0) {
+        c.shear[s].setZero();
+        c.stiffness[s] = 0.0;
+        c.force[s].setZero();
+        c.moment[s].setZero();
+      }
+      c.overlap[s] = -1.0;
       continue;
     }
     const Real dist = std::sqrt(d2);
@@ -169,7 +173,12 @@ Real sphere_wall_energy(const WallContacts& c, Real stiffness_ratio) {
 template <class Law>
 Real geometric_normal_energy(const ForceInput& in, const PairContacts& c, const WallContacts& wc) {
   Real e = 0.0;
-  for (std::size_t s = 0; s < c.size(); ++s) {
+  // The sum's rounding depends on the thread count; it only feeds the energy budget, never the
+  // trajectory.
+  const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(c.size());
+#pragma omp parallel for schedule(static) num_threads(in.threads) reduction(+ : e)
+  for (std::ptrdiff_t k = 0; k < m; ++k) {
+    const std::size_t s = static_cast<std::size_t>(k);
     const std::size_t i = static_cast<std::size_t>(c.first[s]);
     const std::size_t j = static_cast<std::size_t>(c.second[s]);
     const Real ri = in.radius[i], rj = in.radius[j];
