@@ -19,7 +19,13 @@ function(p2f_add_test_suite name)
   target_link_libraries(p2f_test_${name} PRIVATE p2f_catch_main ${T_DEPS})
   target_compile_definitions(p2f_test_${name} PRIVATE ${P2F_SOURCE_DIR_DEFINE})
   p2f_apply_common(p2f_test_${name})
-  catch_discover_tests(p2f_test_${name} EXTRA_ARGS --order lex
+  # Tests tagged [slow] (seconds in Release, minutes under the sanitizers) run in the Release
+  # suite only; the sanitizer suite still drives the same code through the fast cases.
+  set(_spec "")
+  if(P2F_SANITIZE)
+    set(_spec "~[slow]")
+  endif()
+  catch_discover_tests(p2f_test_${name} TEST_SPEC ${_spec} EXTRA_ARGS --order lex
                        PROPERTIES TIMEOUT 600)
 endfunction()
 

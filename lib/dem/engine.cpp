@@ -263,19 +263,22 @@ void DemEngine::move_walls() {
   }
   const Real rmin = *std::min_element(spheres_.radius.begin(), spheres_.radius.end());
   walls_.velocity = wall_velocities(wall_params_, walls_, dt_, 1e-3 * rmin);
+  if (std::all_of(walls_.velocity.begin(), walls_.velocity.end(), [](Real v) { return v == 0.0; })) return;
+  // Work of the walls on the spheres: the change of the sphere-wall elastic energy as the walls
+  // move past the (momentarily fixed) spheres. Exact, where force x displacement would miss the
+  // second-order term that a jittering servo wall accumulates.
+  const auto& law = detail::kernels_of(params_.contact_law);
+  const Real before = law.wall_energy_now(force_input(), wall_slots_);
   Real wall_travel = 0.0;
   for (int w = 0; w < n_walls; ++w) {
     const std::size_t k = static_cast<std::size_t>(w);
     const Real dx = walls_.velocity[k] * dt_;
-    if (dx == 0.0) continue;
-    // Work of the wall on the spheres: the wall pushes inward with force[k] while moving
-    // outward by dx.
-    work_in_ -= walls_.force[k] * dx;
     walls_.displacement[k] += dx;
     const int a = wall_axis(w);
     if (wall_is_max(w)) walls_.box.hi[a] += dx;
     else walls_.box.lo[a] -= dx;
   }
+  work_in_ += law.wall_energy_now(force_input(), wall_slots_) - before;
   for (int w = 0; w < n_walls; ++w) {
     wall_travel = std::max(wall_travel, std::abs(wall_coordinate(w, walls_.box) - wall_coordinate(w, reference_box_)));
   }
@@ -383,7 +386,7 @@ void DemEngine::scale_radii(Real factor) {
   if (!(factor > 0.0 && std::isfinite(factor))) throw RunError(fmt::format("dem: radius factor {} must be > 0", factor));
   // Growth does work: the normal elastic energy it creates (exact, from the geometry before and
   // after; the candidate slots hold every pair growth can bring into contact until the next
-  // rebuild) and the kinetic energy the added mass carries at unchanged velocities.
+  // rebuild) and the kinetic and potential energy the added mass carries.
   if (max_travel_ + (factor - 1.0) * *std::max_element(spheres_.radius.begin(), spheres_.radius.end()) >= margin_) {
     rebuild();
   }
@@ -400,7 +403,10 @@ void DemEngine::scale_radii(Real factor) {
     spheres_.inertia[i] *= f3 * factor * factor;
   }
   const Real after = law.normal_energy_now(in, pairs_, wall_slots_);
-  work_in_ += (after - before) + (f3 - 1.0) * translational + (f3 * factor * factor - 1.0) * rotational;
+  // The added mass also carries gravity potential (-m g.x, m x factor^3).
+  const Real potential_before = potential_energy() / f3;
+  work_in_ += (after - before) + (f3 - 1.0) * (translational + potential_before) +
+              (f3 * factor * factor - 1.0) * rotational;
   Real travel = 0.0;
   for (std::size_t i = 0; i < spheres_.n(); ++i)
     travel = std::max(travel, (spheres_.position[i] - reference_position_[i]).norm() + (spheres_.radius[i] - reference_radius_[i]));

@@ -170,6 +170,20 @@ Real sphere_wall_energy(const WallContacts& c, Real stiffness_ratio) {
 
 /// Normal elastic energy [J] of every slot from the current positions and radii (whether or not
 /// a force pass has seen them): the energy growth creates is the difference before and after.
+/// Normal elastic energy [J] of the sphere-wall slots from the current positions and walls: the
+/// work a wall move does is the difference before and after it.
+template <class Law>
+Real geometric_wall_energy(const ForceInput& in, const WallContacts& wc) {
+  Real e = 0.0;
+  for (std::size_t s = 0; s < wc.size(); ++s) {
+    const std::size_t i = static_cast<std::size_t>(wc.particle[s]);
+    const int w = wc.wall[s];
+    const Real d = in.radius[i] - wall_sign(w) * (wall_coordinate(w, *in.walls) - in.position[i][wall_axis(w)]);
+    if (d > 0.0) e += Law::normal_energy(Law::wall_normal_stiffness(in.radius[i], in.young, d), d);
+  }
+  return e;
+}
+
 template <class Law>
 Real geometric_normal_energy(const ForceInput& in, const PairContacts& c, const WallContacts& wc) {
   Real e = 0.0;
@@ -185,13 +199,7 @@ Real geometric_normal_energy(const ForceInput& in, const PairContacts& c, const 
     const Real d = ri + rj - (in.position[j] - in.position[i]).norm();
     if (d > 0.0) e += Law::normal_energy(Law::normal_stiffness(ri, rj, in.young, d), d);
   }
-  for (std::size_t s = 0; s < wc.size(); ++s) {
-    const std::size_t i = static_cast<std::size_t>(wc.particle[s]);
-    const int w = wc.wall[s];
-    const Real d = in.radius[i] - wall_sign(w) * (wall_coordinate(w, *in.walls) - in.position[i][wall_axis(w)]);
-    if (d > 0.0) e += Law::normal_energy(Law::wall_normal_stiffness(in.radius[i], in.young, d), d);
-  }
-  return e;
+  return e + geometric_wall_energy<Law>(in, wc);
 }
 
 /// One row of the contact-law table: the passes instantiated for a law.
@@ -202,6 +210,7 @@ struct ContactLawKernels {
   Real (*pair_energy)(const PairContacts&, Real stiffness_ratio);
   Real (*wall_energy)(const WallContacts&, Real stiffness_ratio);
   Real (*normal_energy_now)(const ForceInput&, const PairContacts&, const WallContacts&);
+  Real (*wall_energy_now)(const ForceInput&, const WallContacts&);
 };
 
 /// The table row of a law.

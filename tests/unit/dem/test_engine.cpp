@@ -65,7 +65,7 @@ const DemEngine& compressed_packing() {
 
 }  // namespace
 
-TEST_CASE("dem: servo walls bring a packing to the target stress and the Love-Weber stress agrees", "[dem]") {
+TEST_CASE("dem: servo walls bring a packing to the target stress and the Love-Weber stress agrees", "[dem][slow]") {
   const Real target = 1e4;
   const DemEngine& e = compressed_packing();
   const DemMeasures m = measure(e);
@@ -89,7 +89,7 @@ TEST_CASE("dem: servo walls bring a packing to the target stress and the Love-We
   CHECK(m.max_overlap_ratio < 0.05);
 }
 
-TEST_CASE("dem: a run at three times the critical time step stops as unstable, without NaN", "[dem]") {
+TEST_CASE("dem: a run at three times the critical time step stops as unstable, without NaN", "[dem][slow]") {
   const DemEngine& e = compressed_packing();
   const Real critical = e.critical_time_step();
   particles::ParticleSet spheres = e.particles();
@@ -115,7 +115,7 @@ TEST_CASE("dem: a run at three times the critical time step stops as unstable, w
   CHECK(slow.run(2000).ok());
 }
 
-TEST_CASE("dem: the trajectory is bit-identical for 1, 2 and 3 threads", "[dem]") {
+TEST_CASE("dem: the trajectory is bit-identical for 1, 2 and 3 threads", "[dem][slow]") {
   DemEngine one = servo_engine(500, 1e4, 1, true);
   DemEngine two = servo_engine(500, 1e4, 2, true);
   DemEngine three = servo_engine(500, 1e4, 3, true);
@@ -133,7 +133,7 @@ TEST_CASE("dem: the trajectory is bit-identical for 1, 2 and 3 threads", "[dem]"
   CHECK(one.walls().box.hi == two.walls().box.hi);
 }
 
-TEST_CASE("dem: without damping or friction the energy balance closes", "[dem]") {
+TEST_CASE("dem: without damping or friction the energy balance closes", "[dem][slow]") {
   // Conservative run (no damping, frictionless): kinetic + elastic = initial + wall work up to
   // the leapfrog's O(dt^2) oscillation; 1 % at 0.2 x the critical step.
   const DemEngine& packed = compressed_packing();
@@ -152,6 +152,35 @@ TEST_CASE("dem: without damping or friction the energy balance closes", "[dem]")
   INFO("contacts " << e.n_contacts() << ", work in " << b.work_in << ", total " << b.total());
   REQUIRE(e.n_contacts() > 20);
   CHECK(b.total() == Approx(b.budget()).epsilon(0.01));
+}
+
+TEST_CASE("dem: every engine feature at once on 120 spheres stays finite and within its energy budget", "[dem]") {
+  // The sanitizer suite's pass through the whole engine (the [slow] tests cover the physics):
+  // growth, servo and moving walls, wall friction, gravity, external forces, rebuilds.
+  particles::Packing p = cloud(120, true, 3);
+  particles::Material mat;
+  DemParams params;
+  params.gravity = Vec3(0, 0, -9.81);
+  params.threads = 2;
+  WallParams w = all_servo(1e3, 1.0);
+  w.faces[x_min].mode = WallMode::fixed;
+  w.faces[z_min].mode = WallMode::velocity;
+  w.faces[z_min].velocity = 0.001;
+  w.friction_angle = 0.2;
+  DemEngine e(std::move(p.spheres), p.box, mat, params, w);
+  e.particles().external_force[0] = Vec3(1e-6, 0, 0);
+  for (int k = 0; k < 3000; ++k) {
+    if (k % 10 == 0 && k < 1500) e.scale_radii(1.001);
+    const Status st = e.step();
+    INFO(st.message);
+    REQUIRE(st.ok());
+  }
+  const DemMeasures m = measure(e);
+  CHECK(e.n_rebuilds() > 1);
+  CHECK(std::isfinite(m.mean_stress));
+  CHECK(m.porosity < 0.7);
+  const EnergyBalance b = e.energy();
+  CHECK(b.total() <= b.budget());
 }
 
 TEST_CASE("dem: growth work enters the energy budget", "[dem]") {

@@ -46,7 +46,7 @@ Real fine_fraction(const particles::ParticleSet& s) {
 
 }  // namespace
 
-TEST_CASE("pack: a monodisperse packing reaches its target porosity, stable and barely overlapping", "[pack]") {
+TEST_CASE("pack: a monodisperse packing reaches its target porosity, stable and barely overlapping", "[pack][slow]") {
   const particles::Packing c = cloud(1000, -1.0);
   const packing::PackResult r = run(c, 0.43);
   INFO(r.status.message);
@@ -68,7 +68,7 @@ TEST_CASE("pack: a monodisperse packing reaches its target porosity, stable and 
   CHECK(r.history.at("step").size() == r.history.at("coordination").size());
 }
 
-TEST_CASE("pack: the paper's bi-disperse mixture keeps its mass fractions and reaches the porosity", "[pack]") {
+TEST_CASE("pack: the paper's bi-disperse mixture keeps its mass fractions and reaches the porosity", "[pack][slow]") {
   const particles::Packing c = cloud(2000, 0.3);
   const packing::PackResult r = run(c, 0.36);
   INFO(r.status.message);
@@ -82,7 +82,7 @@ TEST_CASE("pack: the paper's bi-disperse mixture keeps its mass fractions and re
   CHECK(r.final_measures.max_overlap_ratio < 0.1);
 }
 
-TEST_CASE("pack: the same seed gives the same packing, whatever the thread count", "[pack]") {
+TEST_CASE("pack: the same seed gives the same packing, whatever the thread count", "[pack][slow]") {
   const packing::PackResult a = run(cloud(300, -1.0, 9), 0.45, 1);
   const packing::PackResult b = run(cloud(300, -1.0, 9), 0.45, 2);
   REQUIRE(a.status.ok());
@@ -94,7 +94,7 @@ TEST_CASE("pack: the same seed gives the same packing, whatever the thread count
   CHECK(other.packing.spheres.position != a.packing.spheres.position);
 }
 
-TEST_CASE("pack: an unreachable porosity stops with friction zero and says what was reached", "[pack]") {
+TEST_CASE("pack: an unreachable porosity stops with friction zero and says what was reached", "[pack][slow]") {
   const packing::PackResult r = run(cloud(400, -1.0), 0.25);
   CHECK(r.status.code == StatusCode::not_converged);
   CHECK_THAT(r.status.message, Catch::Contains("unreachable") && Catch::Contains("0.25"));
