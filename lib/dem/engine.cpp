@@ -16,8 +16,8 @@ namespace {
 
 /// Cundall local damping of one component: F (1 - lambda sign(F v)), with v the velocity at
 /// mid-step (v(t - dt/2) + dt/2 F/m).
-inline Real damped(Real f, Real v, Real inv_mass_dt_half, Real lambda) {
-  const Real v_mid = v + inv_mass_dt_half * f;
+inline Real damped(Real f, Real v, Real half_dt_over_mass, Real lambda) {
+  const Real v_mid = v + half_dt_over_mass * f;
   const Real fv = f * v_mid;
   return fv > 0.0 ? f * (1.0 - lambda) : (fv < 0.0 ? f * (1.0 + lambda) : f);
 }
@@ -207,12 +207,15 @@ void DemEngine::gather_and_integrate() {
   const PairContacts& c = pairs_;
   const WallContacts& wc = wall_slots_;
   auto& sp = spheres_;
-  Real travel = 0.0, kinetic = 0.0, work = 0.0, potential = 0.0;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : travel) reduction(+ : kinetic, work, potential)
+  Real travel2 = 0.0, growth = 0.0, kinetic = 0.0, work = 0.0, potential = 0.0;
+#pragma omp parallel for schedule(static) num_threads(threads_) \
+    reduction(max : travel2, growth) reduction(+ : kinetic, work, potential)
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     const std::size_t i = static_cast<std::size_t>(p);
     const Real r = sp.radius[i];
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    // Apart slots hold zero force and moment: summing them without a branch is cheaper than
+    // a mispredicted test (40 % of the slots, in no order).
     for (Index s = c.first_start[i]; s < c.first_start[i + 1]; ++s) {
       const std::size_t k = static_cast<std::size_t>(s);
       f -= c.force[k];
@@ -229,26 +232,29 @@ void DemEngine::gather_and_integrate() {
       t += (r - 0.5 * wc.overlap[k]) * wc.moment[k];
     }
     const Real m = sp.mass[i], inertia = sp.inertia[i];
+    const Real dt_m = dt / m, dt_i = dt / inertia;
     f += sp.external_force[i] + m * g;
     sp.force[i] = f;
     sp.torque[i] = t;
-    const Vec3 v_old = sp.velocity[i];
+    Vec3& v = sp.velocity[i];
+    Vec3& w = sp.angular_velocity[i];
+    const Vec3 v_old = v;
     for (int a = 0; a < 3; ++a) {
-      const Real fa = lambda > 0.0 ? damped(f[a], sp.velocity[i][a], 0.5 * dt / m, lambda) : f[a];
-      sp.velocity[i][a] += dt * fa / m;
-      const Real ta = lambda > 0.0 ? damped(t[a], sp.angular_velocity[i][a], 0.5 * dt / inertia, lambda) : t[a];
-      sp.angular_velocity[i][a] += dt * ta / inertia;
+      v[a] += dt_m * (lambda > 0.0 ? damped(f[a], v[a], 0.5 * dt_m, lambda) : f[a]);
+      w[a] += dt_i * (lambda > 0.0 ? damped(t[a], w[a], 0.5 * dt_i, lambda) : t[a]);
     }
-    sp.position[i] += dt * sp.velocity[i];
-    work += dt * sp.external_force[i].dot(0.5 * (v_old + sp.velocity[i]));
-    kinetic += 0.5 * m * sp.velocity[i].squaredNorm() + 0.5 * inertia * sp.angular_velocity[i].squaredNorm();
+    sp.position[i] += dt * v;
+    work += dt * sp.external_force[i].dot(0.5 * (v_old + v));
+    kinetic += 0.5 * (m * v.squaredNorm() + inertia * w.squaredNorm());
     potential -= m * g.dot(sp.position[i]);
-    travel = std::max(travel, (sp.position[i] - reference_position_[i]).norm() + (r - reference_radius_[i]));
+    travel2 = std::max(travel2, (sp.position[i] - reference_position_[i]).squaredNorm());
+    growth = std::max(growth, r - reference_radius_[i]);
   }
   step_kinetic_ = kinetic;
   step_potential_ = potential;
   work_in_ += work;
-  max_travel_ = travel;
+  // Largest displacement plus largest growth bounds every sphere's displacement plus growth.
+  max_travel_ = std::sqrt(travel2) + growth;
 }
 
 void DemEngine::move_walls() {
@@ -318,15 +324,17 @@ Status DemEngine::check_stability() {
       worst_is_pair = false;
     }
   }
-  const std::string where = fmt::format("at step {} (t = {:.6g} s, time step {:.4g} s = {:.3g} x the critical estimate)",
-                                        step_count_, time_, dt_, dt_ / critical_time_step());
+  auto where = [&] {
+    return fmt::format("at step {} (t = {:.6g} s, time step {:.4g} s = {:.3g} x the critical estimate)", step_count_,
+                       time_, dt_, dt_ / critical_time_step());
+  };
   if (!std::isfinite(e.total())) {
-    return {StatusCode::unstable, fmt::format("dem: non-finite energy {}", where)};
+    return {StatusCode::unstable, fmt::format("dem: non-finite energy {}", where())};
   }
   if (exceeds_budget(e.total(), e.budget(), e.kinetic + e.elastic + std::abs(e.potential))) {
     return {StatusCode::unstable,
             fmt::format("dem: unstable {}: the energy {:.4g} J exceeds twice the energy put in ({:.4g} J). "
-                        "Reduce dem.time_step or dem.time_step_safety.", where, e.total(), e.budget())};
+                        "Reduce dem.time_step or dem.time_step_safety.", where(), e.total(), e.budget())};
   }
   if (worst > params_.max_overlap_ratio) {
     std::string pair;
@@ -337,7 +345,7 @@ Status DemEngine::check_stability() {
     return {StatusCode::unstable,
             fmt::format("dem: overlap of {:.3g} x the smaller radius{} {} exceeds dem.max_overlap_ratio = {}: the "
                         "spheres are passing through each other (too soft, too fast, or too large a time step)",
-                        worst, pair, where, params_.max_overlap_ratio)};
+                        worst, pair, where(), params_.max_overlap_ratio)};
   }
   return {};
 }

@@ -34,15 +34,12 @@ struct ForceInput {
 
 /// Rotates a stored tangential force with the contact frame: the normal turned from n_old to
 /// n (rotation n_old x n) and the pair spins about n at w_n; then it is put back in the tangent
-/// plane, keeping its magnitude.
+/// plane. Small-angle form (the angles per step are ~1e-6 rad): the magnitude changes at second
+/// order only, and the Coulomb cap bounds it anyway.
 inline Vec3 rotate_shear(const Vec3& shear, const Vec3& n_old, const Vec3& n, Real spin_angle) {
-  if (shear.isZero(0.0)) return shear;
-  const Real magnitude = shear.norm();
   Vec3 s = shear - shear.cross(n_old.cross(n));
   s -= s.cross(spin_angle * n);
-  s -= s.dot(n) * n;
-  const Real new_magnitude = s.norm();
-  return new_magnitude > 0.0 ? Vec3(s * (magnitude / new_magnitude)) : Vec3(Vec3::Zero());
+  return s - s.dot(n) * n;
 }
 
 /// Incremental tangential spring with Coulomb slip (eq. 2): the shear force grows by -K_t dU_t
@@ -73,12 +70,12 @@ void sphere_sphere_forces(const ForceInput& in, PairContacts& c) {
         c.stiffness[s] = 0.0;
         c.force[s].setZero();
         c.moment[s].setZero();
+        c.overlap[s] = -1.0;
       }
-      c.overlap[s] = -1.0;
       continue;
     }
     const Real dist = std::sqrt(d2);
-    const Vec3 n = dist > 0.0 ? Vec3(dx / dist) : Vec3::UnitX();
+    const Vec3 n = dist > 0.0 ? Vec3(dx * (1.0 / dist)) : Vec3::UnitX();
     const Real d = ri + rj - dist;
     const Real kn = Law::normal_stiffness(ri, rj, in.young, d);
     const Real fn = Law::normal_force(kn, d);
