@@ -100,7 +100,9 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
     if (e.step_count() % params.growth_interval == 0) {
       // The growth law (docs/MODEL.md section 2), applied once per growth interval.
       const Real sigma = mean_wall_stress(e.walls());
-      const Real rate = (goal_reached ? slow_rate : fast_rate) * static_cast<Real>(params.growth_interval);
+      // m_max - 1 per application, as MODEL.md states it (2e4 / E early at 10 kPa): a faster
+      // law lets coarse spheres grow into fines faster than the fines can move away.
+      const Real rate = goal_reached ? slow_rate : fast_rate;
       const Real factor = 1.0 + std::clamp((goal - sigma) / goal, -1.0, 1.0) * rate;
       e.scale_radii(factor);
       growth_factor *= factor;

@@ -5,7 +5,7 @@
 /// From a loose cloud in a box of fixed walls:
 /// 1. growth: every sphere's radius is multiplied by m = 1 + (sigma_goal - sigma)/sigma_goal r
 ///    every growth_interval steps, sigma the mean wall stress and r = 2 sigma_goal / E until the
-///    goal is first reached, 0.2 sigma_goal / E after; the contact friction stays at the
+///    goal is first reached, 0.2 sigma_goal / E after (r is per application, not per step); the contact friction stays at the
 ///    material's (high) value until sigma is within 5 % of the goal and the unbalanced force is
 ///    below max_unbalanced_force;
 /// 2. lubrication: the friction coefficient tan(phi) is multiplied by friction_factor every

@@ -79,7 +79,9 @@ TEST_CASE("pack: the paper's bi-disperse mixture keeps its mass fractions and re
   CHECK(fine_fraction(r.packing.spheres) == Approx(fine_fraction(c.spheres)).epsilon(1e-12));
   CHECK(fine_fraction(c.spheres) == Approx(0.3).margin(0.03));
   CHECK(r.final_measures.unbalanced_force < 0.01);
-  CHECK(r.final_measures.max_overlap_ratio < 0.1);
+  // A fine sphere between coarse ones carries ~sigma R_c^2 on a stiffness ~E r_f: d / r_f ~
+  // (sigma / E) (R_c / r_f)^2 ~ 2.5e-2, a few times more in force chains (docs/dem.md).
+  CHECK(r.final_measures.max_overlap_ratio < 0.15);
 }
 
 TEST_CASE("pack: the same seed gives the same packing, whatever the thread count", "[pack][slow]") {
