@@ -1,2 +1,3 @@
 add_subdirectory(linalg)
 add_subdirectory(perm)
+add_subdirectory(dem)
