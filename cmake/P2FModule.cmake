@@ -18,7 +18,10 @@ function(p2f_apply_common target)
     string(REPLACE ";" "," _san "${P2F_SANITIZE}")
     # -O1: the sanitizers' recommended level; at -O0 the Eigen-heavy DEM and PFV tests run
     # tens of times slower than the checks need.
-    target_compile_options(${target} PUBLIC -fsanitize=${_san} -fno-omit-frame-pointer -O1)
+    # GCC's -Wmaybe-uninitialized misfires on libstdc++ (std::regex, std::function) once the
+    # sanitizers' instrumentation is optimised; the Release build keeps the warning.
+    target_compile_options(${target} PUBLIC -fsanitize=${_san} -fno-omit-frame-pointer -O1
+                           $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
     target_link_options(${target} PUBLIC -fsanitize=${_san})
   endif()
 endfunction()
