@@ -12,8 +12,8 @@ namespace {
 
 template <class Law>
 constexpr ContactLawKernels row(const char* name, ContactLawKind) {
-  return {name, &sphere_sphere_forces<Law>, &sphere_wall_forces<Law>, &sphere_sphere_energy<Law>,
-          &sphere_wall_energy<Law>, &geometric_normal_energy<Law>,
+  return {name, &sphere_sphere_forces<Law>, &sphere_wall_forces<Law>, &slot_energy<Law, PairContacts>,
+          &slot_energy<Law, WallContacts>, &geometric_normal_energy<Law>,
           &geometric_wall_energy<Law>};
 }
 

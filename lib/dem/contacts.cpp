@@ -5,8 +5,9 @@
 namespace p2f::dem {
 namespace {
 
-/// Start offsets (size n + 1) of a sorted key array.
-std::vector<Index> offsets_of_sorted(const std::vector<Index>& keys, std::size_t n) {
+/// Start offsets (size n + 1) of the keys' groups once sorted by key (counting; the keys
+/// themselves may be in any order).
+std::vector<Index> key_offsets(const std::vector<Index>& keys, std::size_t n) {
   std::vector<Index> start(n + 1, 0);
   for (Index k : keys) ++start[static_cast<std::size_t>(k) + 1];
   for (std::size_t p = 1; p <= n; ++p) start[p] += start[p - 1];
@@ -39,11 +40,9 @@ void PairContacts::reset(const CandidatePairs& pairs, std::size_t n_particles) {
   stiffness = std::move(new_stiffness);
   force.assign(m, Vec3::Zero());
   moment.assign(m, Vec3::Zero());
-  first_start = offsets_of_sorted(first, n_particles);
+  first_start = key_offsets(first, n_particles);
   // Slots by second particle, in increasing slot order within each particle.
-  second_start.assign(n_particles + 1, 0);
-  for (Index j : second) ++second_start[static_cast<std::size_t>(j) + 1];
-  for (std::size_t p = 1; p <= n_particles; ++p) second_start[p] += second_start[p - 1];
+  second_start = key_offsets(second, n_particles);
   by_second.resize(m);
   std::vector<Index> fill(second_start.begin(), second_start.end() - 1);
   for (std::size_t k = 0; k < m; ++k)
@@ -72,7 +71,7 @@ void WallContacts::reset(const std::vector<Index>& new_particle, const std::vect
   stiffness = std::move(new_stiffness);
   force.assign(m, Vec3::Zero());
   moment.assign(m, Vec3::Zero());
-  particle_start = offsets_of_sorted(particle, n_particles);
+  particle_start = key_offsets(particle, n_particles);
 }
 
 }  // namespace p2f::dem

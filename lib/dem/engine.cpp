@@ -95,7 +95,8 @@ void DemEngine::sort_spatially() {
 }
 
 void DemEngine::rebuild() {
-  margin_ = params_.verlet_margin * *std::min_element(spheres_.radius.begin(), spheres_.radius.end());
+  min_radius_ = *std::min_element(spheres_.radius.begin(), spheres_.radius.end());
+  margin_ = params_.verlet_margin * min_radius_;
   const CandidatePairs candidates =
       find_candidate_pairs(spheres_.position, spheres_.radius, margin_, threads_, &broad_phase_);
   pairs_.reset(candidates, spheres_.n());
@@ -150,9 +151,7 @@ Real DemEngine::critical_time_step() const {
     if (kr[i] > 0.0) dt = std::min(dt, std::sqrt(spheres_.inertia[i] / kr[i]));
   }
   if (std::isfinite(dt)) return dt;
-  Real rmin = std::numeric_limits<Real>::infinity();
-  for (Real r : spheres_.radius) rmin = std::min(rmin, r);
-  return rmin * std::sqrt(material_.density / material_.young_modulus);
+  return min_radius_ * std::sqrt(material_.density / material_.young_modulus);
 }
 
 void DemEngine::update_time_step() {
@@ -267,8 +266,7 @@ void DemEngine::move_walls() {
     walls_.force[static_cast<std::size_t>(w)] += -wall_sign(w) * wall_slots_.force[s][wall_axis(w)];
     walls_.stiffness[static_cast<std::size_t>(w)] += wall_slots_.stiffness[s];
   }
-  const Real rmin = *std::min_element(spheres_.radius.begin(), spheres_.radius.end());
-  walls_.velocity = wall_velocities(wall_params_, walls_, dt_, 1e-3 * rmin);
+  walls_.velocity = wall_velocities(wall_params_, walls_, dt_, 1e-3 * min_radius_);
   if (std::all_of(walls_.velocity.begin(), walls_.velocity.end(), [](Real v) { return v == 0.0; })) return;
   // Work of the walls on the spheres: the change of the sphere-wall elastic energy as the walls
   // move past the (momentarily fixed) spheres. Exact, where force x displacement would miss the
@@ -410,6 +408,7 @@ void DemEngine::scale_radii(Real factor) {
     spheres_.mass[i] *= f3;
     spheres_.inertia[i] *= f3 * factor * factor;
   }
+  min_radius_ *= factor;  // every radius scales: the smallest stays the smallest
   const Real after = law.normal_energy_now(in, pairs_, wall_slots_);
   // The added mass also carries gravity potential (-m g.x, m x factor^3).
   const Real potential_before = potential_energy() / f3;

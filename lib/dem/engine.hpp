@@ -117,6 +117,7 @@ class DemEngine {
   BroadPhaseStats broad_phase_;
   int threads_ = 1;
   Real margin_ = 0.0;
+  Real min_radius_ = 0.0;  ///< Smallest radius [m] (set at rebuild, scaled by growth).
   Real dt_ = 0.0;
   Real time_ = 0.0;
   std::int64_t step_count_ = 0;

@@ -142,20 +142,10 @@ void sphere_wall_forces(const ForceInput& in, WallContacts& c) {
   }
 }
 
-/// Elastic energy of the sphere-sphere slots [J] (normal spring + tangential spring).
-template <class Law>
-Real sphere_sphere_energy(const PairContacts& c, Real stiffness_ratio) {
-  Real e = 0.0;
-  for (std::size_t s = 0; s < c.size(); ++s) {
-    if (c.overlap[s] <= 0.0) continue;
-    e += Law::normal_energy(c.stiffness[s], c.overlap[s]);
-    if (stiffness_ratio > 0.0) e += 0.5 * c.shear[s].squaredNorm() / (stiffness_ratio * c.stiffness[s]);
-  }
-  return e;
-}
-
-template <class Law>
-Real sphere_wall_energy(const WallContacts& c, Real stiffness_ratio) {
+/// Elastic energy of a set of slots (sphere-sphere or sphere-wall) [J]: normal spring +
+/// tangential spring.
+template <class Law, class Slots>
+Real slot_energy(const Slots& c, Real stiffness_ratio) {
   Real e = 0.0;
   for (std::size_t s = 0; s < c.size(); ++s) {
     if (c.overlap[s] <= 0.0) continue;
