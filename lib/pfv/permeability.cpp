@@ -106,7 +106,7 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
   r.geometry_summary = r.geometry.summary();
   if (progress) progress->update(2);
 
-  SteadyFlow steady(r.mesh, r.geometry, solver);
+  PoreFlow steady(r.mesh, r.geometry, solver);
   r.n_pores = steady.n_pores();
   for (int axis : permeameter.axes) {
     FlowSolution f = steady.solve(permeameter_conditions(axis, permeameter.pressure_drop));

@@ -6,7 +6,7 @@
 #include "particles/packing.hpp"
 #include "core/progress.hpp"
 #include "core/timer.hpp"
-#include "pfv/steady_flow.hpp"
+#include "pfv/pore_flow.hpp"
 
 #include <array>
 #include <string>

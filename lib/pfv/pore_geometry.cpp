@@ -1,5 +1,6 @@
 #include "pfv/pore_geometry.hpp"
 
+#include "pfv/detail/cell_split.hpp"
 #include "pfv/detail/throat.hpp"
 
 #include "core/error.hpp"
@@ -22,24 +23,10 @@ using triangulation::project_onto_wall;
 using triangulation::wall_coordinate;
 using triangulation::wall_of;
 
+using detail::split;
+using detail::Split;
+
 namespace {
-
-/// The vertices of a cell or facet split into spheres and walls.
-struct Split {
-  std::array<std::int32_t, 4> spheres{};
-  std::array<int, 4> walls{};
-  int n_spheres = 0, n_walls = 0;
-};
-
-template <std::size_t N>
-Split split(const std::array<VertexRef, N>& v) {
-  Split s;
-  for (VertexRef x : v) {
-    if (is_wall(x)) s.walls[static_cast<std::size_t>(s.n_walls++)] = wall_of(x);
-    else s.spheres[static_cast<std::size_t>(s.n_spheres++)] = x;
-  }
-  return s;
-}
 
 /// Distance from p to the plane of wall w.
 Real height(const Vec3& p, int w, const Box& box) {
@@ -167,7 +154,7 @@ std::string PoreGeometry::summary() const {
 }
 
 PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::ParticleSet& sp,
-                                   const FlowParams& params) {
+                                   const FlowParams& params, std::vector<ThroatShares>* shares) {
   params.validate();
   const std::size_t n = mesh.n_cells();
   PoreGeometry g;
@@ -216,6 +203,7 @@ PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::Partic
       slot_of.push_back(static_cast<std::int8_t>(i));
     }
   const Real merge_length = 1e-9 * mesh.box.size().maxCoeff();
+  if (shares) shares->assign(g.throats.size(), ThroatShares{});
 #pragma omp parallel for schedule(static)
   for (std::size_t t = 0; t < g.throats.size(); ++t) {
     Throat& th = g.throats[t];
@@ -227,14 +215,29 @@ PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::Partic
     const Vec3& pa = g.power_centre[k];
     const Vec3& pb = g.power_centre[static_cast<std::size_t>(th.cell_b)];
     const CellIndex a = th.cell_a, b = th.cell_b;
+    ThroatShares* share = shares ? &(*shares)[t] : nullptr;
     if ((pa - pb).norm() <= merge_length) {
       th = Throat{};
       th.merged = true;
+      if (share) {  // no force (one pore), but its area closes the cells for the wall loads
+        const detail::FacetPolygon f = detail::facet_polygon(facet, sp, mesh.box);
+        for (int m = 1; m + 1 < f.n_points; ++m)
+          share->area_vector += geometry::triangle_area_vector(f.points[0], f.points[static_cast<std::size_t>(m)],
+                                                               f.points[static_cast<std::size_t>(m) + 1]);
+      }
     } else {
-      th = detail::compute_throat(facet, pa, pb, sp, mesh.box, params);
+      th = detail::compute_throat(facet, pa, pb, sp, mesh.box, params, share);
     }
     th.cell_a = a;
     th.cell_b = b;
+    if (share) {  // orient the area from cell_a to cell_b: away from cell_a's opposite vertex
+      const VertexRef opposite = mesh.cell_vertices[k][static_cast<std::size_t>(slot)];
+      const detail::FacetPolygon f = detail::facet_polygon(facet, sp, mesh.box);
+      const Vec3 base = f.n_points > 0 ? f.points[0] : Vec3::Zero();
+      const Vec3 inside = is_wall(opposite) ? project_onto_wall(base, wall_of(opposite), mesh.box)
+                                            : sp.position[static_cast<std::size_t>(opposite)];
+      if (share->area_vector.dot(inside - base) > 0) share->area_vector = -share->area_vector;
+    }
   }
   std::vector<CellIndex> parent(n);
   std::iota(parent.begin(), parent.end(), 0);

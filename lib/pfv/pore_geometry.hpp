@@ -34,6 +34,15 @@ struct Throat {
   bool merged = false;               ///< Its two cells form one pore (see PoreGeometry).
 };
 
+/// What the fluid-force operator needs of a throat (docs/MODEL.md section 6).
+struct ThroatShares {
+  Vec3 area_vector = Vec3::Zero();           ///< Vector area of the facet polygon [m^2] (from cell_a to cell_b).
+  std::array<std::int32_t, 3> sphere{-1, -1, -1};  ///< Spheres of the facet.
+  std::array<Real, 3> disc{};                ///< A_k: sphere k's disc inside the polygon [m^2].
+  std::array<Real, 3> wetted{};              ///< S_k: sphere k's surface inside the throat region [m^2].
+  int n_spheres = 0;
+};
+
 /// Throats conducting more than this multiple of the median conductance merge their cells
 /// (short circuits; see PoreGeometry::n_short_circuits).
 inline constexpr Real short_circuit_ratio = 1e6;
@@ -63,7 +72,8 @@ struct PoreGeometry {
 
 /// Computes the pore geometry. Throws RunError naming the cell for geometry the model cannot
 /// represent (a cell touching two opposite walls: the box is thinner than one pore).
+/// `shares`, when given, receives one ThroatShares per throat (for build_force_operator).
 PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::ParticleSet& spheres,
-                                   const FlowParams& params);
+                                   const FlowParams& params, std::vector<ThroatShares>* shares = nullptr);
 
 }  // namespace p2f::pfv

@@ -163,6 +163,7 @@ class CholmodSolver final : public SolverBase {
   std::vector<Long> col_ptr_;    // lower triangle of A, column-wise, with the diagonal
   std::vector<Long> row_index_;
   std::vector<double> values_;
+  double matrix_norm_ = 0.0;     // ||A||_1 (= ||A||_inf) of the last factorised matrix
   Eigen::VectorXd residual_;     // work vectors of solve()
   Eigen::VectorXd correction_;
 };
@@ -212,6 +213,12 @@ Status CholmodSolver::factorise_impl(const SparseMatrix& A) {
   for (int col = 0; col < A.cols(); ++col)
     for (int p = outer[col]; p < outer[col + 1]; ++p)
       if (inner[p] >= col) values_[k++] = values[p];
+  matrix_norm_ = 0.0;
+  for (int col = 0; col < A.cols(); ++col) {
+    double sum = 0.0;
+    for (int p = outer[col]; p < outer[col + 1]; ++p) sum += std::abs(values[p]);
+    matrix_norm_ = std::max(matrix_norm_, sum);
+  }
   set_blas_threads(params().threads);
   cholmod_sparse view = lower_view();
   const int ok = cholmod_l_factorize(&view, factor_.get(), &common_.c);
@@ -272,6 +279,12 @@ double CholmodSolver::relative_residual(const Eigen::VectorXd& b, const Eigen::V
 
 /// Largest residual a direct solve may keep when refinement stalls above the tolerance [-].
 constexpr double direct_acceptable_residual = 1e-8;
+/// Largest normwise backward error ||b - A x||_inf / (||A||_inf ||x||_inf + ||b||_inf) a direct
+/// solve may keep [-]. Cholesky is backward stable (~n eps): a solution this close to an exact
+/// one of a nearby system is as accurate as the matrix allows, even when the relative residual
+/// is large because b is small against A x (sources whose pressure field is dominated by its
+/// smoothest, least damped modes).
+constexpr double direct_acceptable_backward_error = 1e-12;
 
 SolveOutcome CholmodSolver::solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   set_blas_threads(params().threads);
@@ -293,12 +306,16 @@ SolveOutcome CholmodSolver::solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd
   // max(tolerance, 1e-8) it is accepted (the residual is reported); above, the factor is
   // unusable and the solve fails.
   if (out.relative_residual <= std::max(params().relative_tolerance, direct_acceptable_residual)) return out;
+  relative_residual(b, x);  // residual_ of the kept x (the loop may have left a rejected one's)
+  const double backward = residual_.lpNorm<Eigen::Infinity>() /
+                          (matrix_norm_ * x.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>());
+  if (backward <= direct_acceptable_backward_error) return out;
   out.status = Status::failure(
       StatusCode::not_converged,
-      fmt::format("linalg: CHOLMOD reached a relative residual of {:.3g} (> {:.3g}) after {} "
-                  "refinement steps; the matrix is too ill-conditioned",
+      fmt::format("linalg: CHOLMOD reached a relative residual of {:.3g} (> {:.3g}) and a backward "
+                  "error of {:.3g} (> {:.3g}) after {} refinement steps; the matrix is too ill-conditioned",
                   out.relative_residual, std::max(params().relative_tolerance, direct_acceptable_residual),
-                  out.iterations));
+                  backward, direct_acceptable_backward_error, out.iterations));
   return out;
 }
 

@@ -79,7 +79,8 @@ FacetPolygon facet_polygon(const std::array<VertexRef, 3>& facet, const particle
 }
 
 Throat compute_throat(const std::array<VertexRef, 3>& facet, const Vec3& pa, const Vec3& pb,
-                      const particles::ParticleSet& sp, const Box& box, const FlowParams& params) {
+                      const particles::ParticleSet& sp, const Box& box, const FlowParams& params,
+                      ThroatShares* shares) {
   Throat t;
   const FacetPolygon f = facet_polygon(facet, sp, box);
   t.n_wall_vertices = static_cast<std::int8_t>(f.n_walls);
@@ -89,6 +90,10 @@ Throat compute_throat(const std::array<VertexRef, 3>& facet, const Vec3& pa, con
   for (int m = 1; m + 1 < f.n_points; ++m)
     S += geometry::triangle_area_vector(poly[0], poly[static_cast<std::size_t>(m)], poly[static_cast<std::size_t>(m) + 1]);
   const Real area = S.norm();
+  if (shares) {
+    shares->area_vector = S;
+    shares->n_spheres = f.n_spheres;
+  }
   if (area == 0) return t;
   const Vec3 n = S / area;
   // The throat region is the two pyramids (polygon, pa) and (polygon, pb) added together, as in
@@ -103,12 +108,18 @@ Throat compute_throat(const std::array<VertexRef, 3>& facet, const Vec3& pa, con
     const Real r = sp.radius[static_cast<std::size_t>(f.spheres[static_cast<std::size_t>(m)])];
     // The polygon corner of sphere m and its two neighbours along the polygon.
     const int slot = f.sphere_slot[static_cast<std::size_t>(m)];
-    discs += corner_disc_area(c, r, poly, slot);
+    const Real disc = corner_disc_area(c, r, poly, slot);
+    discs += disc;
     const Vec3& prev = poly[static_cast<std::size_t>((slot + f.n_points - 1) % f.n_points)];
     const Vec3& next = poly[static_cast<std::size_t>((slot + 1) % f.n_points)];
     const Real omega = geometry::solid_angle(c, prev, next, pa) + geometry::solid_angle(c, prev, next, pb);
     solid += omega * r * r * r / 3.0;
     wetted += omega * r * r;
+    if (shares) {
+      shares->sphere[static_cast<std::size_t>(m)] = f.spheres[static_cast<std::size_t>(m)];
+      shares->disc[static_cast<std::size_t>(m)] = disc;
+      shares->wetted[static_cast<std::size_t>(m)] = omega * r * r;
+    }
   }
   t.fluid_area = area - discs;
   t.length = (pa - pb).norm();

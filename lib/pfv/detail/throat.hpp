@@ -28,8 +28,10 @@ FacetPolygon facet_polygon(const std::array<triangulation::VertexRef, 3>& facet,
 /// polygon's sphere corners; R_h = V_t / S_t (times 2^-1/4 per wall vertex
 /// when asked), L = |pa - pb|, g = factor A_f R_h^2 / (2 mu L). A throat whose fluid area, pore
 /// volume or wetted surface is not positive is closed (g = 0). cell_a and cell_b are left 0.
+/// `shares`, when given, receives the facet's vector area and the disc and wetted areas of its
+/// spheres.
 Throat compute_throat(const std::array<triangulation::VertexRef, 3>& facet, const Vec3& pa,
                       const Vec3& pb, const particles::ParticleSet& spheres, const Box& box,
-                      const FlowParams& params);
+                      const FlowParams& params, ThroatShares* shares = nullptr);
 
 }  // namespace p2f::pfv::detail

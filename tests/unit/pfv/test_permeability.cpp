@@ -34,7 +34,7 @@ std::vector<AxisPermeability> permeabilities(const particles::Packing& p, const 
   // The mass imbalance is the sum of the residuals of the flow rows; CHOLMOD reaches
   // round-off, AMG-CG needs a residual of ~1e-13 to keep the imbalance below 1e-10.
   sp.relative_tolerance = 1e-13;
-  SteadyFlow steady(mesh, geometry, sp);
+  PoreFlow steady(mesh, geometry, sp);
   const PackingMeasures m = measure_packing(p);
   std::vector<AxisPermeability> out;
   for (int a : axes)

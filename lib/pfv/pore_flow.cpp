@@ -1,0 +1,341 @@
+#include "pfv/pore_flow.hpp"
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+
+#include <Eigen/SparseCore>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <deque>
+
+namespace p2f::pfv {
+
+namespace {
+
+/// A conductive link between two different pores.
+struct Link {
+  std::int32_t a, b;
+  Real g;
+};
+
+constexpr std::int32_t not_imposed = -1;
+
+}  // namespace
+
+struct PoreFlow::Impl {
+  const triangulation::PoreMesh& mesh;
+  const PoreGeometry& geometry;
+  linalg::SolverParams solver_params;
+  std::vector<std::int32_t> pore_of_cell;   // dense pore index per cell
+  std::vector<std::uint8_t> pore_walls;     // walls touched by each pore
+  std::vector<Link> links;
+  std::vector<std::vector<std::int32_t>> adjacency;  // links per pore
+  std::unique_ptr<linalg::SpdSolver> solver;
+  Real reference_g = 1.0;  // scale of the identity rows (see solve())
+  linalg::SparseMatrix matrix;                     // pattern fixed per mesh, values per solve
+  std::vector<std::array<Eigen::Index, 4>> link_slots;  // value index of (a,a) (b,b) (a,b) (b,a)
+  std::vector<Eigen::Index> diagonal_slot;          // value index of (q,q)
+
+  void build_pattern();
+
+  Impl(const triangulation::PoreMesh& m, const PoreGeometry& g, const linalg::SolverParams& p);
+  std::vector<std::int32_t> imposed_face(const BoundaryConditions& bc) const;
+  /// Pores that are unknowns: reachable through conductive links from an imposed pressure or
+  /// from a pore with storage (either makes their cluster's system positive definite).
+  std::vector<std::uint8_t> connected(const std::vector<std::int32_t>& face, const std::vector<Real>& storage) const;
+  // State of the last factorisation, and the last solution (warm start).
+  std::vector<std::int32_t> pore_face;  // face whose pressure each pore takes, or not_imposed
+  std::vector<std::uint8_t> reached;
+  std::vector<Real> storage;  // beta / dt per pore [m^3/(Pa s)]
+  bool factorised = false;
+  std::array<bool, triangulation::n_walls> factorised_imposed{};
+  Real factorised_storage = 0.0;
+  Eigen::VectorXd pressure;
+};
+
+PoreFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
+                       const linalg::SolverParams& p)
+    : mesh(m), geometry(g), solver_params(p) {
+  solver_params.validate();
+  const std::size_t n = m.n_cells();
+  std::vector<std::int32_t> dense(n, -1);
+  pore_of_cell.resize(n);
+  std::int32_t next = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto root = static_cast<std::size_t>(g.pore_of_cell[k]);
+    if (dense[root] < 0) dense[root] = next++;
+    pore_of_cell[k] = dense[root];
+  }
+  pore_walls.assign(static_cast<std::size_t>(next), 0);
+  for (std::size_t k = 0; k < n; ++k) pore_walls[static_cast<std::size_t>(pore_of_cell[k])] |= m.cell_walls[k];
+  adjacency.resize(static_cast<std::size_t>(next));
+  for (const Throat& t : g.throats) {
+    const std::int32_t a = pore_of_cell[static_cast<std::size_t>(t.cell_a)];
+    const std::int32_t b = pore_of_cell[static_cast<std::size_t>(t.cell_b)];
+    if (a == b || !(t.conductance > 0)) continue;
+    adjacency[static_cast<std::size_t>(a)].push_back(static_cast<std::int32_t>(links.size()));
+    adjacency[static_cast<std::size_t>(b)].push_back(static_cast<std::int32_t>(links.size()));
+    links.push_back({a, b, t.conductance});
+  }
+  // Identity rows of imposed and isolated pores are scaled by the median conductance, like a
+  // typical flow row: the mean would be dominated by a few huge throats, and the identity
+  // rows would then dominate ||b||, so that an iterative solver's relative residual would say
+  // little about the flow rows, i.e. the mass balance.
+  if (!links.empty()) {
+    std::vector<Real> gs(links.size());
+    for (std::size_t l = 0; l < links.size(); ++l) gs[l] = links[l].g;
+    std::nth_element(gs.begin(), gs.begin() + static_cast<std::ptrdiff_t>(gs.size() / 2), gs.end());
+    reference_g = gs[gs.size() / 2];
+  }
+}
+
+/// For each pore, the face whose pressure it takes, or not_imposed.
+std::vector<std::int32_t> PoreFlow::Impl::imposed_face(const BoundaryConditions& bc) const {
+  std::vector<std::int32_t> face(pore_walls.size(), not_imposed);
+  for (std::size_t q = 0; q < pore_walls.size(); ++q) {
+    for (int w = 0; w < triangulation::n_walls; ++w) {
+      if (!(pore_walls[q] & (1u << w)) || !bc[static_cast<std::size_t>(w)].imposed_pressure) continue;
+      if (face[q] != not_imposed && bc[static_cast<std::size_t>(face[q])].pressure != bc[static_cast<std::size_t>(w)].pressure)
+        throw RunError(fmt::format("steady flow: a pore touches faces {} and {}, which impose different "
+                                   "pressures; the box is too thin for this condition",
+                                   triangulation::wall_name(face[q]), triangulation::wall_name(w)));
+      if (face[q] == not_imposed) face[q] = w;
+    }
+  }
+  return face;
+}
+
+/// Pores reachable from an imposed pressure through conductive links.
+std::vector<std::uint8_t> PoreFlow::Impl::connected(const std::vector<std::int32_t>& face,
+                                                   const std::vector<Real>& beta) const {
+  std::vector<std::uint8_t> seen(face.size(), 0);
+  std::deque<std::int32_t> queue;
+  for (std::size_t q = 0; q < face.size(); ++q)
+    if (face[q] != not_imposed || beta[q] > 0) {
+      seen[q] = 1;
+      queue.push_back(static_cast<std::int32_t>(q));
+    }
+  while (!queue.empty()) {
+    const std::int32_t q = queue.front();
+    queue.pop_front();
+    for (std::int32_t l : adjacency[static_cast<std::size_t>(q)]) {
+      const Link& k = links[static_cast<std::size_t>(l)];
+      const std::int32_t other = k.a == q ? k.b : k.a;
+      if (!seen[static_cast<std::size_t>(other)]) {
+        seen[static_cast<std::size_t>(other)] = 1;
+        queue.push_back(other);
+      }
+    }
+  }
+  return seen;
+}
+
+void PoreFlow::Impl::build_pattern() {
+  const auto P = static_cast<Eigen::Index>(pore_walls.size());
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(4 * links.size() + pore_walls.size());
+  for (const Link& l : links) {
+    entries.emplace_back(l.a, l.b, 0.0);
+    entries.emplace_back(l.b, l.a, 0.0);
+    entries.emplace_back(l.a, l.a, 0.0);
+    entries.emplace_back(l.b, l.b, 0.0);
+  }
+  for (Eigen::Index q = 0; q < P; ++q) entries.emplace_back(q, q, 0.0);
+  matrix.resize(P, P);
+  matrix.setFromTriplets(entries.begin(), entries.end());
+  matrix.makeCompressed();
+  // Index of entry (row, col) in the compressed column `col` (rows sorted).
+  auto slot = [this](Eigen::Index row, Eigen::Index col) {
+    const int* first = matrix.innerIndexPtr() + matrix.outerIndexPtr()[col];
+    const int* last = matrix.innerIndexPtr() + matrix.outerIndexPtr()[col + 1];
+    return static_cast<Eigen::Index>(std::lower_bound(first, last, static_cast<int>(row)) - matrix.innerIndexPtr());
+  };
+  link_slots.resize(links.size());
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const Link& l = links[i];
+    link_slots[i] = {slot(l.a, l.a), slot(l.b, l.b), slot(l.a, l.b), slot(l.b, l.a)};
+  }
+  diagonal_slot.resize(pore_walls.size());
+  for (Eigen::Index q = 0; q < P; ++q) diagonal_slot[static_cast<std::size_t>(q)] = slot(q, q);
+}
+
+PoreFlow::PoreFlow(const triangulation::PoreMesh& mesh, const PoreGeometry& geometry,
+                       const linalg::SolverParams& solver)
+    : impl_(std::make_unique<Impl>(mesh, geometry, solver)) {
+  impl_->build_pattern();
+}
+
+PoreFlow::~PoreFlow() = default;
+
+std::int64_t PoreFlow::n_pores() const { return static_cast<std::int64_t>(impl_->pore_walls.size()); }
+
+const std::vector<std::int32_t>& PoreFlow::pore_of_cell() const { return impl_->pore_of_cell; }
+
+FlowSolution PoreFlow::solve(const BoundaryConditions& bc) {
+  TransientTerms steady;
+  steady.throat_fluxes = true;
+  return solve(bc, steady);
+}
+
+FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms& terms) {
+  Impl& m = *impl_;
+  const std::size_t n = m.mesh.n_cells();
+  const bool compressible = terms.bulk_modulus > 0;
+  if (!terms.volume_rate.empty() && terms.volume_rate.size() != n)
+    throw RunError(fmt::format("pore flow: {} volume rates for {} cells", terms.volume_rate.size(), n));
+  if (compressible && (!(terms.dt > 0) || terms.previous_pressure.size() != n))
+    throw RunError(fmt::format("pore flow: a compressible step needs dt > 0 (got {}) and one previous "
+                               "pressure per cell ({} for {} cells)", terms.dt, terms.previous_pressure.size(), n));
+  bool any = false;
+  for (const auto& f : bc) any |= f.imposed_pressure;
+  if (!any && !compressible)
+    throw RunError("pore flow: no face has an imposed pressure and the fluid is incompressible; the "
+                   "pressure is undefined (drain a face or give the fluid a bulk modulus)");
+  Stopwatch clock;
+  const std::size_t P = m.pore_walls.size();
+
+  // Everything that depends on which faces are imposed, on the storage and on dt only: the
+  // unknowns, the storage coefficients and the numeric factorisation. Reused while unchanged.
+  std::array<bool, triangulation::n_walls> imposed{};
+  for (int w = 0; w < triangulation::n_walls; ++w) imposed[static_cast<std::size_t>(w)] = bc[static_cast<std::size_t>(w)].imposed_pressure;
+  const Real storage_scale = compressible ? 1.0 / (terms.bulk_modulus * terms.dt) : 0.0;
+  const bool same_system = m.factorised && imposed == m.factorised_imposed && storage_scale == m.factorised_storage;
+  m.pore_face = m.imposed_face(bc);  // checks the imposed pressures of this call
+  if (!same_system) {
+    m.storage.assign(P, 0.0);
+    if (compressible) {
+      for (std::size_t k = 0; k < n; ++k) m.storage[static_cast<std::size_t>(m.pore_of_cell[k])] += m.geometry.void_volume[k];
+      for (Real& b : m.storage) b = b > 0 ? b * storage_scale : 0.0;
+    }
+    m.reached = m.connected(m.pore_face, m.storage);
+  }
+  const std::vector<std::int32_t>& face = m.pore_face;
+  const std::vector<std::uint8_t>& reached = m.reached;
+  auto is_unknown = [&](std::int32_t q) { return face[static_cast<std::size_t>(q)] == not_imposed && reached[static_cast<std::size_t>(q)]; };
+  auto fixed_pressure = [&](std::int32_t q) {
+    const std::int32_t f = face[static_cast<std::size_t>(q)];
+    return f == not_imposed ? 0.0 : bc[static_cast<std::size_t>(f)].pressure;
+  };
+
+  // The unknowns are x = p - base: base is the imposed pressure of imposed pores, the previous
+  // pressure of unknown pores of a compressible fluid (x is then the increment, which the
+  // storage term sees without cancellation), 0 otherwise. Identity rows get x = 0.
+  std::vector<Real> pore_rate(P, 0.0);
+  if (!terms.volume_rate.empty())
+    for (std::size_t k = 0; k < n; ++k) pore_rate[static_cast<std::size_t>(m.pore_of_cell[k])] += terms.volume_rate[k];
+  std::vector<Real> base(P, 0.0);
+  for (std::size_t q = 0; q < P; ++q) base[q] = fixed_pressure(static_cast<std::int32_t>(q));
+  if (compressible)  // a pore's cells share one pressure: take its first cell's
+    for (std::size_t k = n; k-- > 0;) {
+      const auto q = static_cast<std::size_t>(m.pore_of_cell[k]);
+      if (is_unknown(static_cast<std::int32_t>(q))) base[q] = terms.previous_pressure[k];
+    }
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(P));
+  FlowSolution out;
+  for (std::size_t q = 0; q < P; ++q) {
+    if (is_unknown(static_cast<std::int32_t>(q))) rhs[static_cast<Eigen::Index>(q)] = -pore_rate[q];
+    else if (face[q] == not_imposed) out.isolated_volume_rate += pore_rate[q];
+  }
+  for (const Link& l : m.links) {
+    const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
+    const Real drop = l.g * (base[static_cast<std::size_t>(l.a)] - base[static_cast<std::size_t>(l.b)]);
+    if (drop == 0) continue;
+    if (ua) rhs[l.a] -= drop;
+    if (ub) rhs[l.b] += drop;
+  }
+  if (!same_system) {
+    // Values on the pattern built once per mesh (all link entries and all diagonals).
+    linalg::SparseMatrix& A = m.matrix;
+    double* value = A.valuePtr();
+    std::fill(value, value + A.nonZeros(), 0.0);
+    for (std::size_t li = 0; li < m.links.size(); ++li) {
+      const Link& l = m.links[li];
+      const auto& at = m.link_slots[li];
+      const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
+      if (ua && ub) {
+        value[at[2]] -= l.g;
+        value[at[3]] -= l.g;
+      }
+      if (ua) value[at[0]] += l.g;
+      if (ub) value[at[1]] += l.g;
+    }
+    for (std::size_t q = 0; q < P; ++q)
+      value[m.diagonal_slot[q]] += is_unknown(static_cast<std::int32_t>(q)) ? m.storage[q] : m.reference_g;
+  }
+  out.assemble_s = clock.seconds();
+
+  if (!m.solver) {
+    m.solver = linalg::SpdSolver::create(m.solver_params, static_cast<std::int64_t>(P));
+    if (Status s = m.solver->analyse(m.matrix); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
+  }
+  if (!same_system) {
+    m.factorised = false;
+    if (Status s = m.solver->factorise(m.matrix); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
+    m.factorised = true;
+    m.factorised_imposed = imposed;
+    m.factorised_storage = storage_scale;
+    out.refactorised = true;
+  }
+  Eigen::VectorXd& x = m.pressure;  // the last solution: warm start of an iterative backend
+  if (Status s = m.solver->solve(rhs, x); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
+  if (!x.allFinite()) throw RunError("pore flow: the pressure solution is not finite");
+  Eigen::VectorXd p = x;
+  for (std::size_t q = 0; q < P; ++q) p[static_cast<Eigen::Index>(q)] += base[q];
+
+  clock.restart();
+  out.solver = m.solver->report();
+  out.n_unknowns = static_cast<std::int64_t>(P);
+  out.cell_pressure.resize(n);
+  out.isolated.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t q = m.pore_of_cell[k];
+    const bool iso = !reached[static_cast<std::size_t>(q)];
+    out.isolated[k] = iso ? 1 : 0;
+    out.cell_pressure[k] = iso ? 0.0 : p[q];
+    if (iso) {
+      ++out.n_isolated_cells;
+      out.isolated_void_volume += m.geometry.void_volume[k];
+    }
+  }
+  if (terms.throat_fluxes) {
+    out.throat_flux.resize(m.geometry.throats.size());
+    for (std::size_t t = 0; t < m.geometry.throats.size(); ++t) {
+      const Throat& th = m.geometry.throats[t];
+      out.throat_flux[t] = th.conductance * (out.cell_pressure[static_cast<std::size_t>(th.cell_a)] -
+                                             out.cell_pressure[static_cast<std::size_t>(th.cell_b)]);
+    }
+  }
+  // Face flows and the mass balance of the unknowns. The scale of the balance is the total
+  // flow through the links and faces of the unknowns (each counted once) plus the sources.
+  Real scale = 0.0;
+  for (const Link& l : m.links) {
+    const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
+    const std::int32_t fa = face[static_cast<std::size_t>(l.a)], fb = face[static_cast<std::size_t>(l.b)];
+    // Links between unknowns, from an imposed pore to an unknown, or between two faces (a
+    // pore of each face side by side, in a sample a few pores thick).
+    if (!ua && !ub && (fa == fb || fa == not_imposed || fb == not_imposed)) continue;
+    const double q_ab = l.g * (p[l.a] - p[l.b]);
+    scale += std::abs(q_ab);
+    if (!ua && fa != not_imposed) out.face_inflow[static_cast<std::size_t>(fa)] += q_ab;
+    if (!ub && fb != not_imposed) out.face_inflow[static_cast<std::size_t>(fb)] -= q_ab;
+  }
+  for (std::size_t q = 0; q < P; ++q) {
+    if (!is_unknown(static_cast<std::int32_t>(q))) continue;
+    out.volume_rate += pore_rate[q];
+    scale += std::abs(pore_rate[q]);
+    if (compressible) {
+      const Real s = m.storage[q] * x[static_cast<Eigen::Index>(q)];
+      out.storage_rate += s;
+      scale += std::abs(s);
+    }
+  }
+  for (Real q : out.face_inflow) out.net_inflow += q;
+  out.mass_balance_error = scale > 0 ? std::abs(out.net_inflow - out.volume_rate - out.storage_rate) / scale : 0.0;
+  out.flux_s = clock.seconds();
+  return out;
+}
+
+}  // namespace p2f::pfv
