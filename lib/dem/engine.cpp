@@ -154,8 +154,21 @@ Real DemEngine::critical_time_step() const {
   return min_radius_ * std::sqrt(material_.density / material_.young_modulus);
 }
 
-void DemEngine::update_time_step() {
+void DemEngine::set_drag_rate(Real lambda) {
+  if (!(lambda >= 0) || !std::isfinite(lambda))
+    throw RunError(fmt::format("dem: drag rate {} 1/s (must be finite and >= 0)", lambda));
+  drag_rate_ = lambda;
+  update_time_step();
+}
+
+Real DemEngine::stable_time_step() const {
   const Real critical = critical_time_step();
+  const Real zeta = 0.5 * drag_rate_ * critical;  // lambda / (2 omega), omega = 1 / critical
+  return critical * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+
+void DemEngine::update_time_step() {
+  const Real critical = stable_time_step();
   if (params_.time_step > 0.0) {
     dt_ = params_.time_step;
     if (dt_ > critical && !warned_time_step_) {
@@ -186,8 +199,8 @@ Status DemEngine::step() {
             fmt::format("dem: unstable at step {} (t = {:.6g} s): kinetic energy {:.4g} J exceeds twice "
                         "the energy put in ({:.4g} J); time step {:.4g} s = {:.3g} x the critical "
                         "estimate {:.4g} s. Reduce dem.time_step or dem.time_step_safety.",
-                        step_count_, time_, step_kinetic_, budget, dt_, dt_ / critical_time_step(),
-                        critical_time_step())};
+                        step_count_, time_, step_kinetic_, budget, dt_, dt_ / stable_time_step(),
+                        stable_time_step())};
   }
   if (step_count_ % params_.check_interval == 0) {
     Status s = check_stability();
@@ -257,7 +270,7 @@ void DemEngine::gather_and_integrate() {
 }
 
 void DemEngine::move_walls() {
-  walls_.force.fill(0.0);
+  walls_.force = walls_.external_force;
   walls_.stiffness.fill(0.0);
   for (std::size_t s = 0; s < wall_slots_.size(); ++s) {
     if (wall_slots_.overlap[s] <= 0.0) continue;
@@ -324,7 +337,7 @@ Status DemEngine::check_stability() {
   }
   auto where = [&] {
     return fmt::format("at step {} (t = {:.6g} s, time step {:.4g} s = {:.3g} x the critical estimate)", step_count_,
-                       time_, dt_, dt_ / critical_time_step());
+                       time_, dt_, dt_ / stable_time_step());
   };
   if (!std::isfinite(e.total())) {
     return {StatusCode::unstable, fmt::format("dem: non-finite energy {}", where())};

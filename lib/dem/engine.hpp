@@ -84,6 +84,19 @@ class DemEngine {
   /// min_i min(sqrt(m_i / sum K_n), sqrt(I_i / sum K_t l^2)) over spheres with contacts, or the
   /// P-wave estimate min_i R_i sqrt(rho / E) when there are none.
   Real critical_time_step() const;
+  /// Declares the largest rate lambda = c / m [1/s] of the velocity-proportional external
+  /// forces the caller applies explicitly (the fluid's drag in the coupled cycle), >= 0. The
+  /// leapfrog step of a sphere with contact frequency omega and drag rate lambda is stable below
+  /// (2 / omega)(sqrt(1 + zeta^2) - zeta), zeta = lambda / (2 omega); stable_time_step() and the
+  /// automatic time step shrink accordingly.
+  void set_drag_rate(Real lambda);
+  Real drag_rate() const { return drag_rate_; }
+  /// Critical step with the drag [s]: critical_time_step() x (sqrt(1 + zeta^2) - zeta); equal to
+  /// it without drag (the automatic step is time_step_safety x this).
+  Real stable_time_step() const;
+  /// Outward normal force on each wall from outside the DEM, e.g. the fluid pressure [N]; added
+  /// to the spheres' force on the wall for its servo and its stress.
+  void set_wall_external_force(const std::array<Real, n_walls>& force) { walls_.external_force = force; }
   Real time() const { return time_; }
   std::int64_t step_count() const { return step_count_; }
   std::int64_t n_rebuilds() const { return n_rebuilds_; }
@@ -119,6 +132,7 @@ class DemEngine {
   Real margin_ = 0.0;
   Real min_radius_ = 0.0;  ///< Smallest radius [m] (set at rebuild, scaled by growth).
   Real dt_ = 0.0;
+  Real drag_rate_ = 0.0;
   Real time_ = 0.0;
   std::int64_t step_count_ = 0;
   std::int64_t n_rebuilds_ = 0;

@@ -45,9 +45,11 @@ struct WallParams {
 struct WallState {
   Box box;                                      ///< Current wall positions [m].
   std::array<Real, n_walls> velocity{};         ///< Outward velocity of the last step [m/s].
-  std::array<Real, n_walls> force{};            ///< Normal force of the spheres on each wall [N].
+  std::array<Real, n_walls> force{};            ///< Normal force of the spheres (+ external) on each wall [N].
   std::array<Real, n_walls> stiffness{};        ///< Sum of the normal stiffnesses in contact [N/m].
   std::array<Real, n_walls> displacement{};     ///< Outward displacement since the start [m].
+  /// Outward force on each wall from outside the DEM (the fluid), included in `force` [N].
+  std::array<Real, n_walls> external_force{};
 
   /// Area of wall w in the current box [m^2].
   Real area(int w) const;

@@ -1,0 +1,208 @@
+#include "sim/coupled_flow.hpp"
+
+#include "core/error.hpp"
+#include "geometry/measures.hpp"
+#include "triangulation/triangulate.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace p2f::sim {
+
+void CouplingParams::validate() const {
+  auto bad = [](std::string_view key, double v, std::string_view rule) {
+    return input_error({}, fmt::format("coupling.{}", key), fmt::format("{}", v), rule);
+  };
+  if (!(bulk_modulus >= 0) || !std::isfinite(bulk_modulus)) throw bad("bulk_modulus", bulk_modulus, "must be >= 0");
+  if (remesh_interval < 0) throw bad("remesh_interval", static_cast<double>(remesh_interval), "must be >= 0");
+  if (!(remesh_displacement > 0) || !std::isfinite(remesh_displacement))
+    throw bad("remesh_displacement", remesh_displacement, "must be > 0");
+  if (!(fluid_density > 0) || !std::isfinite(fluid_density)) throw bad("fluid_density", fluid_density, "must be > 0");
+  if (drag_iterations < 1) throw bad("drag_iterations", drag_iterations, "must be >= 1");
+}
+
+/// Everything built per mesh.
+struct CoupledFlow::Mesh {
+  particles::Packing packing;  // the spheres and box the mesh was built from
+  triangulation::PoreMesh mesh;
+  pfv::PoreGeometry geometry;
+  pfv::FluidForceOperator forces;
+  pfv::VolumeRateOperator volumes;
+  std::unique_ptr<pfv::PoreFlow> flow;
+  std::int64_t step = 0;  // engine step of the mesh
+};
+
+CoupledFlow::CoupledFlow(const pfv::FlowParams& flow, const CouplingParams& coupling,
+                         const linalg::SolverParams& solver)
+    : flow_(flow), coupling_(coupling), solver_(solver) {
+  flow_.validate();
+  coupling_.validate();
+  solver_.validate();
+}
+
+CoupledFlow::~CoupledFlow() = default;
+
+const triangulation::PoreMesh& CoupledFlow::mesh() const {
+  if (!mesh_) throw RunError("coupled flow: no mesh yet");
+  return mesh_->mesh;
+}
+
+const pfv::PoreGeometry& CoupledFlow::geometry() const {
+  if (!mesh_) throw RunError("coupled flow: no mesh yet");
+  return mesh_->geometry;
+}
+
+bool CoupledFlow::remesh_due(const dem::DemEngine& engine) const {
+  if (!mesh_) return true;
+  if (coupling_.remesh_interval > 0 && engine.step_count() - mesh_->step >= coupling_.remesh_interval) return true;
+  const particles::ParticleSet& now = engine.particles();
+  const particles::ParticleSet& then = mesh_->packing.spheres;
+  Real rmin = std::numeric_limits<Real>::infinity();
+  for (Real r : now.radius) rmin = std::min(rmin, r);
+  const Real limit2 = std::pow(coupling_.remesh_displacement * rmin, 2);
+  for (std::size_t i = 0; i < now.n(); ++i)
+    if ((now.position[i] - then.position[i]).squaredNorm() > limit2) return true;
+  const Box& b = engine.walls().box;
+  const Box& b0 = mesh_->packing.box;
+  return ((b.lo - b0.lo).cwiseAbs().maxCoeff() > std::sqrt(limit2)) || ((b.hi - b0.hi).cwiseAbs().maxCoeff() > std::sqrt(limit2));
+}
+
+void CoupledFlow::remesh(dem::DemEngine& engine) {
+  Stopwatch clock;
+  auto next = std::make_unique<Mesh>();
+  next->packing.box = engine.walls().box;
+  next->packing.spheres = engine.particles();
+  next->step = engine.step_count();
+  next->mesh = triangulation::triangulate(next->packing);
+  std::vector<pfv::ThroatShares> shares;
+  next->geometry = pfv::compute_pore_geometry(next->mesh, next->packing.spheres, flow_, &shares);
+  pfv::FluidForceParams fp;
+  fp.viscous = coupling_.viscous_forces;
+  next->forces = pfv::build_force_operator(next->mesh, next->geometry, shares, next->packing.spheres.n(), fp);
+  next->volumes = pfv::build_volume_rates(next->mesh, next->packing.spheres);
+  next->flow = std::make_unique<pfv::PoreFlow>(next->mesh, next->geometry, solver_);
+  // A compressible fluid carries its pressures over: each new cell takes the mean of its
+  // spheres' old pressures (a sphere's: the mean of its old cells').
+  if (coupling_.bulk_modulus > 0 && mesh_ && !solution_.cell_pressure.empty()) {
+    const std::size_t n = engine.particles().n();
+    std::vector<Real> sum(n, 0.0);
+    std::vector<int> count(n, 0);
+    for (std::size_t k = 0; k < mesh_->mesh.n_cells(); ++k)
+      for (triangulation::VertexRef v : mesh_->mesh.cell_vertices[k])
+        if (!triangulation::is_wall(v)) {
+          sum[static_cast<std::size_t>(v)] += solution_.cell_pressure[k];
+          ++count[static_cast<std::size_t>(v)];
+        }
+    std::vector<Real> carried(next->mesh.n_cells(), 0.0);
+    for (std::size_t k = 0; k < next->mesh.n_cells(); ++k) {
+      Real s = 0;
+      int c = 0;
+      for (triangulation::VertexRef v : next->mesh.cell_vertices[k])
+        if (!triangulation::is_wall(v) && count[static_cast<std::size_t>(v)] > 0) {
+          s += sum[static_cast<std::size_t>(v)] / count[static_cast<std::size_t>(v)];
+          ++c;
+        }
+      carried[k] = c > 0 ? s / c : 0.0;
+    }
+    solution_.cell_pressure = std::move(carried);
+  } else {
+    solution_.cell_pressure.assign(next->mesh.n_cells(), 0.0);
+  }
+  mesh_ = std::move(next);
+  ++times_.remeshes;
+  drag_rate_ = estimate_drag_rate(engine);
+  engine.set_drag_rate(drag_rate_);
+  const Real stable = engine.stable_time_step();
+  if (engine.params().time_step > 0 && engine.params().time_step > stable)
+    throw RunError(fmt::format(
+        "coupled flow: dem.time_step = {:.4g} s exceeds the coupled stable step {:.4g} s (contact "
+        "critical step {:.4g} s, fluid drag rate {:.4g} 1/s with viscosity {:g} Pa s); lower "
+        "dem.time_step or set it to 0 (automatic)",
+        engine.params().time_step, stable, engine.critical_time_step(), drag_rate_, flow_.viscosity));
+  times_.remesh += clock.seconds();
+  spdlog::debug("coupled flow: remesh at step {}: {} cells, {} pores, drag rate {:.4g} 1/s, stable step {:.4g} s "
+                "(contacts alone {:.4g} s), {:.3f} s",
+                engine.step_count(), mesh_->mesh.n_cells(), mesh_->flow->n_pores(), drag_rate_, stable,
+                engine.critical_time_step(), clock.seconds());
+}
+
+Real CoupledFlow::estimate_drag_rate(const dem::DemEngine& engine) {
+  // Power iteration on v -> M^-1 C v: the fluid force of the pressures that velocities v
+  // create, with homogeneous conditions (imposed pressures 0, no previous pressure).
+  const particles::ParticleSet& sp = engine.particles();
+  const std::size_t n = sp.n();
+  if (n == 0) return 0.0;
+  pfv::BoundaryConditions homogeneous = bc_;
+  for (auto& f : homogeneous) f.pressure = 0.0;
+  bool any = coupling_.bulk_modulus > 0;
+  for (const auto& f : homogeneous) any |= f.imposed_pressure;
+  if (!any) return 0.0;  // undrained and incompressible: refused at the first solve
+  std::vector<Vec3> v(n);
+  for (std::size_t i = 0; i < n; ++i)  // a fixed, rough start: every component excited
+    v[i] = Vec3(std::sin(1.0 + 12.9898 * static_cast<Real>(i)), std::sin(2.0 + 78.233 * static_cast<Real>(i)),
+                std::sin(3.0 + 37.719 * static_cast<Real>(i)));
+  auto mass_norm = [&](const std::vector<Vec3>& x) {
+    Real s = 0;
+    for (std::size_t i = 0; i < n; ++i) s += sp.mass[i] * x[i].squaredNorm();
+    return std::sqrt(s);
+  };
+  const std::array<Real, n_walls> still{};
+  std::vector<Real> zero(mesh_->mesh.n_cells(), 0.0);
+  std::vector<Real> rates;
+  std::vector<Vec3> f;
+  std::array<Real, n_walls> wall_force{};
+  Real lambda = 0.0;
+  for (int it = 0; it < coupling_.drag_iterations; ++it) {
+    const Real norm = mass_norm(v);
+    if (!(norm > 0)) return lambda;
+    for (Vec3& x : v) x /= norm;
+    pfv::cell_volume_rates(mesh_->mesh, mesh_->volumes, v, still, rates);
+    pfv::TransientTerms terms;
+    terms.volume_rate = rates;
+    terms.bulk_modulus = coupling_.bulk_modulus;
+    terms.dt = engine.time_step();
+    terms.previous_pressure = zero;
+    const pfv::FlowSolution s = mesh_->flow->solve(homogeneous, terms);
+    pfv::apply_force_operator(mesh_->forces, s.cell_pressure, f, wall_force);
+    for (std::size_t i = 0; i < n; ++i) v[i] = -f[i] / sp.mass[i];
+    lambda = mass_norm(v);
+  }
+  // Power iteration approaches the largest rate from below: 10 % margin.
+  return 1.1 * lambda;
+}
+
+void CoupledFlow::before_step(dem::DemEngine& engine) {
+  if (remesh_due(engine)) remesh(engine);
+  particles::ParticleSet& sp = engine.particles();
+  Stopwatch clock;
+  pfv::cell_volume_rates(mesh_->mesh, mesh_->volumes, sp.velocity, engine.walls().velocity, rates_);
+  times_.volume_rates += clock.seconds();
+  clock.restart();
+  pfv::TransientTerms terms;
+  terms.volume_rate = rates_;
+  terms.bulk_modulus = coupling_.bulk_modulus;
+  terms.dt = engine.time_step();
+  const std::vector<Real> previous = coupling_.bulk_modulus > 0 ? solution_.cell_pressure : std::vector<Real>{};
+  terms.previous_pressure = previous;
+  solution_ = mesh_->flow->solve(bc_, terms);
+  if (solution_.refactorised) ++times_.factorisations;
+  worst_mass_balance_ = std::max(worst_mass_balance_, solution_.mass_balance_error);
+  times_.solve += clock.seconds();
+  clock.restart();
+  std::array<Real, n_walls> wall_force{};
+  pfv::apply_force_operator(mesh_->forces, solution_.cell_pressure, forces_, wall_force);
+  const Vec3 g = engine.params().gravity;
+  const bool buoyant = coupling_.buoyancy && g.squaredNorm() > 0;
+  for (std::size_t i = 0; i < sp.n(); ++i) {
+    sp.external_force[i] = forces_[i];
+    if (buoyant) sp.external_force[i] -= coupling_.fluid_density * geometry::ball_volume(sp.radius[i]) * g;
+  }
+  engine.set_wall_external_force(wall_force);
+  times_.forces += clock.seconds();
+  ++times_.steps;
+}
+
+}  // namespace p2f::sim

@@ -1,0 +1,98 @@
+#pragma once
+/// \file The coupled DEM-PFV cycle (docs/MODEL.md section 7, Fig. 3 of the paper).
+///
+/// Before each DEM step: sphere and wall velocities -> dV/dt of every cell (exact derivatives of
+/// the cell volumes, frozen at the mesh) -> pressure solve (factorisation of the mesh reused, one
+/// back-substitution) -> fluid forces on the spheres and loads on the walls (cached operator) ->
+/// the engine's external forces. The mesh, its geometry and operators are rebuilt when a sphere
+/// or a wall has moved by `remesh_displacement` smallest radii since the last mesh, or every
+/// `remesh_interval` steps.
+///
+/// Stability: the explicit coupling acts as a drag -C v on the spheres. At each remesh the
+/// largest rate lambda of M^-1 C is estimated by power iteration on the actual operator (a few
+/// solves) and given to the engine, whose automatic step shrinks to stay stable; a fixed
+/// dem.time_step above the coupled stable step is refused (RunError naming both).
+
+#include "core/timer.hpp"
+#include "dem/engine.hpp"
+#include "linalg/spd_solver.hpp"
+#include "pfv/fluid_forces.hpp"
+#include "pfv/pore_flow.hpp"
+#include "pfv/volume_rates.hpp"
+
+#include <memory>
+#include <optional>
+
+namespace p2f::sim {
+
+/// Options of the coupling (YAML section `coupling`).
+struct CouplingParams {
+  /// Bulk modulus of the fluid [Pa], >= 0; 0: incompressible.
+  Real bulk_modulus = 0.0;
+  /// Remesh at least every this many steps [-], >= 0; 0: only by displacement.
+  std::int64_t remesh_interval = 0;
+  /// Remesh when a sphere or a wall has moved this many smallest radii since the mesh [-], > 0.
+  Real remesh_displacement = 0.05;
+  /// Viscous part of the fluid forces (docs/MODEL.md section 6); false keeps the pressure part.
+  bool viscous_forces = true;
+  /// Buoyancy -rho_f V g on each sphere (with the DEM's gravity).
+  bool buoyancy = false;
+  /// Fluid density [kg/m^3], > 0 (buoyancy).
+  Real fluid_density = 1000.0;
+  /// Power iterations of the drag-rate estimate per remesh [-], >= 1.
+  int drag_iterations = 12;
+
+  void validate() const;
+};
+
+/// Wall-clock time of each phase of the coupled steps [s].
+struct CouplingTimes {
+  double volume_rates = 0, solve = 0, forces = 0, remesh = 0;
+  std::int64_t steps = 0, remeshes = 0, factorisations = 0;
+};
+
+class CoupledFlow {
+ public:
+  CoupledFlow(const pfv::FlowParams& flow, const CouplingParams& coupling, const linalg::SolverParams& solver);
+  ~CoupledFlow();
+
+  /// Pressure conditions on the faces from now on.
+  void set_conditions(const pfv::BoundaryConditions& bc) { bc_ = bc; }
+  const pfv::BoundaryConditions& conditions() const { return bc_; }
+
+  /// One coupled update before `engine.step()`: remesh if due, solve, set the engine's external
+  /// forces (fluid + buoyancy) and the walls' fluid loads. Throws RunError for a fixed time
+  /// step above the coupled stable step, or when the pressure solve fails.
+  void before_step(dem::DemEngine& engine);
+  /// Rebuilds the mesh, geometry, operators and pressure system for the engine's current state.
+  void remesh(dem::DemEngine& engine);
+
+  /// The last solve (pressures per cell of the current mesh).
+  const pfv::FlowSolution& solution() const { return solution_; }
+  const triangulation::PoreMesh& mesh() const;
+  const pfv::PoreGeometry& geometry() const;
+  /// Drag rate estimated at the last remesh [1/s].
+  Real drag_rate() const { return drag_rate_; }
+  const CouplingTimes& times() const { return times_; }
+  /// Largest relative mass imbalance of any solve so far [-].
+  Real worst_mass_balance() const { return worst_mass_balance_; }
+
+ private:
+  struct Mesh;
+  bool remesh_due(const dem::DemEngine& engine) const;
+  Real estimate_drag_rate(const dem::DemEngine& engine);
+
+  pfv::FlowParams flow_;
+  CouplingParams coupling_;
+  linalg::SolverParams solver_;
+  pfv::BoundaryConditions bc_{};
+  std::unique_ptr<Mesh> mesh_;
+  pfv::FlowSolution solution_;
+  std::vector<Real> rates_;
+  std::vector<Vec3> forces_;
+  Real drag_rate_ = 0.0;
+  Real worst_mass_balance_ = 0.0;
+  CouplingTimes times_;
+};
+
+}  // namespace p2f::sim

@@ -1,0 +1,78 @@
+#include "sim/oedometer.hpp"
+
+#include "dem/measures.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace p2f::sim {
+
+Status settle(dem::DemEngine& engine, const SettleParams& params, std::int64_t* steps) {
+  const std::int64_t start = engine.step_count();
+  auto done = [&] {
+    const dem::DemMeasures m = dem::measure(engine);
+    if (!(m.unbalanced_force < params.max_unbalanced_force)) return false;
+    for (int w = 0; w < n_walls; ++w) {
+      const dem::WallControl& c = engine.wall_params().faces[static_cast<std::size_t>(w)];
+      if (c.mode != dem::WallMode::stress) continue;
+      if (std::abs(m.wall_stress[static_cast<std::size_t>(w)] - c.target_stress) > params.stress_tolerance * c.target_stress)
+        return false;
+    }
+    return true;
+  };
+  Status s;
+  while (!done()) {
+    if (engine.step_count() - start >= params.max_steps) {
+      s = Status::failure(StatusCode::not_converged,
+                          fmt::format("settle: no equilibrium after {} steps", params.max_steps));
+      break;
+    }
+    s = engine.run(params.check_interval);
+    if (!s.ok()) break;
+  }
+  if (steps) *steps = engine.step_count() - start;
+  return s;
+}
+
+ConsolidationRecord consolidate(dem::DemEngine& engine, CoupledFlow& flow, const ConsolidationParams& params) {
+  ConsolidationRecord r;
+  if (!(params.duration > 0) || params.record_interval < 1 || params.n_layers < 1)
+    throw RunError("consolidate: duration > 0, record_interval >= 1 and n_layers >= 1 are required");
+  const Box start_box = engine.walls().box;
+  const Real z0 = start_box.lo.z();
+  r.height = start_box.size().z();
+  for (int l = 0; l < params.n_layers; ++l) r.layer_height.push_back(z0 + (l + 0.5) * r.height / params.n_layers);
+  const Real t0 = engine.time();
+  auto record = [&] {
+    r.time.push_back(engine.time() - t0);
+    r.settlement.push_back(start_box.hi.z() - engine.walls().box.hi.z());
+    r.top_stress.push_back(engine.walls().stress(z_max));
+    r.bottom_stress.push_back(engine.walls().stress(z_min));
+    std::vector<Real> sum(static_cast<std::size_t>(params.n_layers), 0.0), weight(sum.size(), 0.0);
+    const pfv::PoreGeometry& g = flow.geometry();
+    const Real height = engine.walls().box.size().z();
+    for (std::size_t k = 0; k < g.volume.size(); ++k) {
+      const Real zeta = (g.power_centre[k].z() - engine.walls().box.lo.z()) / height;
+      const int l = std::clamp(static_cast<int>(zeta * params.n_layers), 0, params.n_layers - 1);
+      sum[static_cast<std::size_t>(l)] += g.volume[k] * flow.solution().cell_pressure[k];
+      weight[static_cast<std::size_t>(l)] += g.volume[k];
+    }
+    for (std::size_t l = 0; l < sum.size(); ++l) sum[l] = weight[l] > 0 ? sum[l] / weight[l] : 0.0;
+    r.layer_pressure.push_back(std::move(sum));
+  };
+  std::int64_t n = 0;
+  while (engine.time() - t0 < params.duration) {
+    flow.before_step(engine);
+    if (n % params.record_interval == 0) record();
+    r.status = engine.step();
+    ++n;
+    if (!r.status.ok()) break;
+  }
+  flow.before_step(engine);
+  record();
+  r.worst_mass_balance = flow.worst_mass_balance();
+  return r;
+}
+
+}  // namespace p2f::sim

@@ -1,0 +1,51 @@
+#pragma once
+/// \file Oedometric stages: settling a dry sample to equilibrium under its wall controls, and a
+/// consolidation (a load step on the top wall with the fluid drained through it) recorded for
+/// comparison with Terzaghi's solution (sim/terzaghi.hpp).
+
+#include "core/error.hpp"
+#include "dem/engine.hpp"
+#include "sim/coupled_flow.hpp"
+
+#include <vector>
+
+namespace p2f::sim {
+
+/// When a dry sample is at rest.
+struct SettleParams {
+  Real max_unbalanced_force = 0.01;  ///< [-]
+  Real stress_tolerance = 0.01;      ///< Stress-controlled walls within this fraction of their target [-].
+  std::int64_t max_steps = 500000;
+  std::int64_t check_interval = 200;
+};
+
+/// Steps the engine until the unbalanced force and the servo walls satisfy `params`. Returns
+/// ok, not_converged (max_steps reached) or the engine's unstable status.
+Status settle(dem::DemEngine& engine, const SettleParams& params, std::int64_t* steps = nullptr);
+
+/// A recorded consolidation.
+struct ConsolidationParams {
+  Real duration = 0.0;                 ///< [s], > 0
+  std::int64_t record_interval = 20;   ///< Steps between records.
+  int n_layers = 8;                    ///< Horizontal layers of the pressure profile.
+};
+
+struct ConsolidationRecord {
+  Real height = 0.0;                   ///< Sample height at the start [m].
+  std::vector<Real> time;              ///< Since the load step [s].
+  std::vector<Real> settlement;        ///< Downward displacement of the top wall [m].
+  std::vector<Real> top_stress;        ///< Normal stress on the top wall [Pa].
+  std::vector<Real> bottom_stress;     ///< Normal stress on the bottom wall (grains + fluid) [Pa].
+  std::vector<Real> layer_height;      ///< Centre of each layer above the bottom [m].
+  /// Per record, the mean excess pore pressure of each layer (cells by power centre, weighted
+  /// by volume) [Pa].
+  std::vector<std::vector<Real>> layer_pressure;
+  Real worst_mass_balance = 0.0;       ///< Largest relative imbalance of a solve [-].
+  Status status;
+};
+
+/// Runs the coupled engine for `params.duration` from its current state (the caller has set
+/// the load on the top wall and the flow conditions), recording every record_interval steps.
+ConsolidationRecord consolidate(dem::DemEngine& engine, CoupledFlow& flow, const ConsolidationParams& params);
+
+}  // namespace p2f::sim
