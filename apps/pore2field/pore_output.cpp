@@ -2,35 +2,13 @@
 
 #include "core/provenance.hpp"
 #include "io/results_file.hpp"
+#include "sim/pore_frame.hpp"
 
 namespace p2f::app {
 
 io::PoreFrame pore_frame(const particles::Packing& packing, const pfv::PermeabilityReport& r) {
   using namespace triangulation;
-  io::PoreFrame f;
-  const auto& s = packing.spheres;
-  f.points = s.position;
-  for (std::size_t k = 0; k < r.mesh.n_cells(); ++k) {
-    const auto& v = r.mesh.cell_vertices[k];
-    Vec3 centroid = Vec3::Zero();
-    int n_spheres = 0;
-    for (VertexRef x : v)
-      if (!is_wall(x)) {
-        centroid += s.position[static_cast<std::size_t>(x)];
-        ++n_spheres;
-      }
-    centroid /= n_spheres;
-    std::array<std::int64_t, 4> cell{};
-    for (std::size_t i = 0; i < 4; ++i) {
-      if (!is_wall(v[i])) {
-        cell[i] = v[i];
-        continue;
-      }
-      cell[i] = static_cast<std::int64_t>(f.points.size());
-      f.points.push_back(project_onto_wall(centroid, wall_of(v[i]), packing.box));
-    }
-    f.cells.push_back(cell);
-  }
+  io::PoreFrame f = sim::pore_mesh_frame(r.mesh, packing.spheres);
   static constexpr const char* axis_name[3] = {"x", "y", "z"};
   for (const auto& a : r.axes)
     f.cell_fields.push_back({std::string("pressure_") + axis_name[a.axis], "Pa", a.flow.cell_pressure, {}});

@@ -27,6 +27,14 @@ Scenario read_scenario(const detail::YamlDocument& document) {
   read_into(root, "material", s.material);
   read_into(root, "dem", s.dem);
   read_into(root, "pack", s.pack);
+  read_into(root, "flow", s.flow);
+  read_into(root, "permeameter", s.permeameter);
+  read_into(root, "coupling", s.coupling);
+  read_into(root, "linear_solver", s.linear_solver);
+  {
+    detail::MapReader stages = root.section("stages");
+    detail::read_stages(stages, s.stages);
+  }
   read_into(root, "output", s.output);
   root.finish();
   s.source = document.file;

@@ -7,6 +7,8 @@
 ///   material: particles::Material
 ///   dem:    dem::DemParams
 ///   pack:   packing::PackParams
+///   flow, permeameter, coupling, linear_solver: the fluid (pfv, sim, linalg Params)
+///   stages: sim::StageParams per stage name, in file order
 ///   output: io::OutputParams
 
 #include "core/error.hpp"
@@ -16,6 +18,7 @@
 #include "particles/material.hpp"
 #include "particles/loose_cloud.hpp"
 #include "particles/psd.hpp"
+#include "sim/stages.hpp"
 
 #include <string>
 #include <vector>
@@ -29,6 +32,11 @@ struct Scenario {
   particles::Material material;
   dem::DemParams dem;
   packing::PackParams pack;
+  pfv::FlowParams flow;
+  pfv::PermeameterParams permeameter;
+  sim::CouplingParams coupling;
+  linalg::SolverParams linear_solver;
+  std::vector<sim::StageParams> stages;  ///< In file order; empty: one pack stage.
   io::OutputParams output;
 
   std::string source;         ///< File the scenario came from ("<string>" when parsed from text).

@@ -54,8 +54,8 @@ case "$case_name" in
     run_p2f 2 run does_not_exist.yaml
     contains "does_not_exist.yaml" ;;
   validate_example)
-    run_p2f 0 validate "$src/config/default.yaml"
-    run_p2f 0 validate --resolved "$src/config/default.yaml"
+    run_p2f 0 validate "$src/config/permeameter.yaml"
+    run_p2f 0 validate --resolved "$src/config/permeameter.yaml"
     contains "fine_mass_ratio"; contains "porosity" ;;
   validate_unknown_key)
     printf 'psd:\n  kind: monodisperse\n  diamter: 1 mm\n' > bad.yaml

@@ -270,6 +270,12 @@ void MapReader::fail_at(const YAML::Node& node, const std::string& key,
   throw input_error(location_of(node.Mark(), context_.file), key, value_text(node), rule);
 }
 
+std::vector<std::string> MapReader::keys() const {
+  std::vector<std::string> out;
+  for (const Item& item : items_) out.push_back(item.key);
+  return out;
+}
+
 MapReader MapReader::section(std::string_view key) {
   const Item* item = take(key);
   if (item == nullptr) return MapReader(YAML::Node(), key_path(key), context_);

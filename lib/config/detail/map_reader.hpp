@@ -107,6 +107,9 @@ class MapReader {
   /// True when the mapping has a key `key` (consumed or not).
   bool has(std::string_view key) const;
 
+  /// Every key of the mapping, in file order (for mappings whose keys are names, e.g. stages).
+  std::vector<std::string> keys() const;
+
   /// The sub-mapping under `key` (absent or null: empty, all defaults). Call finish() on it.
   MapReader section(std::string_view key);
 

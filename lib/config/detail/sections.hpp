@@ -10,6 +10,9 @@
 #include "particles/material.hpp"
 #include "particles/loose_cloud.hpp"
 #include "particles/psd.hpp"
+#include "pfv/flow_params.hpp"
+#include "pfv/permeability.hpp"
+#include "sim/stages.hpp"
 
 namespace p2f::config::detail {
 
@@ -25,5 +28,12 @@ void read_section(MapReader& r, dem::DemParams& p);
 void read_section(MapReader& r, packing::PackParams& p);
 /// YAML section `output` (docs/config.md).
 void read_section(MapReader& r, io::OutputParams& p);
+/// YAML sections `flow`, `permeameter`, `coupling`, `linear_solver` (docs/config.md).
+void read_section(MapReader& r, pfv::FlowParams& p);
+void read_section(MapReader& r, pfv::PermeameterParams& p);
+void read_section(MapReader& r, sim::CouplingParams& p);
+void read_section(MapReader& r, linalg::SolverParams& p);
+/// YAML section `stages`: an ordered mapping, stage name -> settings (docs/config.md).
+void read_stages(MapReader& r, std::vector<sim::StageParams>& stages);
 
 }  // namespace p2f::config::detail

@@ -99,8 +99,8 @@ TEST_CASE("config: quantities are converted to SI", "[config]") {
   CHECK(parse_scenario("psd:\n  diameter: 500 um\n", "case.yaml").psd.diameter == 5e-4);
 }
 
-TEST_CASE("config: the example config/default.yaml parses", "[config]") {
-  const std::string path = P2F_SOURCE_DIR "/config/default.yaml";
+TEST_CASE("config: the example config/permeameter.yaml parses", "[config]") {
+  const std::string path = P2F_SOURCE_DIR "/config/permeameter.yaml";
   const Scenario s = load_scenario(path);
   CHECK(s.source == path);
   CHECK(s.psd.kind == PsdKind::bidisperse);
@@ -109,11 +109,16 @@ TEST_CASE("config: the example config/default.yaml parses", "[config]") {
   CHECK(s.psd.fine_diameter_max == 0.63e-3);
   CHECK(s.psd.coarse_diameter_min == 2.80e-3);
   CHECK(s.psd.coarse_diameter_max == 3.15e-3);
-  CHECK(s.cloud.n == 2000);
+  CHECK(s.cloud.n == 3000);
   CHECK(s.cloud.porosity == 0.7);
   CHECK(s.cloud.seed == 1);
   CHECK(s.output.directory == "p2f_out");
-  CHECK(s.output.name == "default");
+  CHECK(s.output.name == "permeameter");
+  REQUIRE(s.stages.size() == 2);
+  CHECK(s.stages[0].name == "pack");
+  CHECK(s.stages[0].kind == p2f::sim::StageKind::pack);
+  CHECK(s.stages[1].kind == p2f::sim::StageKind::permeameter);
+  CHECK(s.permeameter.axes == std::vector<int>{0, 1, 2});
 }
 
 TEST_CASE("config: the resolved YAML parses back to an identical scenario", "[config]") {
@@ -123,7 +128,7 @@ TEST_CASE("config: the resolved YAML parses back to an identical scenario", "[co
     const Scenario second = parse_scenario(first.resolved_yaml, "resolved.yaml");
     check_same(first, second);
   }
-  const Scenario example = load_scenario(P2F_SOURCE_DIR "/config/default.yaml");
+  const Scenario example = load_scenario(P2F_SOURCE_DIR "/config/permeameter.yaml");
   check_same(example, parse_scenario(example.resolved_yaml, "resolved.yaml"));
 }
 
@@ -144,7 +149,7 @@ TEST_CASE("config: resolved_key_paths lists every setting in order", "[config]")
             "psd.kind", "psd.diameter", "psd.fine_mass_ratio", "psd.fine_diameter_min",
             "psd.fine_diameter_max", "psd.coarse_diameter_min", "psd.coarse_diameter_max",
             "psd.sieve_diameters", "psd.sieve_passing", "cloud.n", "cloud.porosity", "cloud.aspect",
-            "cloud.seed", "material.density", "material.young_modulus", "material.stiffness_ratio", "material.friction_angle", "dem.time_step", "dem.time_step_safety", "dem.damping", "dem.gravity", "dem.verlet_margin", "dem.contact_law", "dem.threads", "dem.check_interval", "dem.max_overlap_ratio", "pack.target_porosity", "pack.porosity_tolerance", "pack.target_stress", "pack.friction_factor", "pack.lubrication_interval", "pack.growth_interval", "pack.max_unbalanced_force", "pack.history_interval", "pack.max_steps", "output.directory", "output.name", "output.write_text"});
+            "cloud.seed", "material.density", "material.young_modulus", "material.stiffness_ratio", "material.friction_angle", "dem.time_step", "dem.time_step_safety", "dem.damping", "dem.gravity", "dem.verlet_margin", "dem.contact_law", "dem.threads", "dem.check_interval", "dem.max_overlap_ratio", "pack.target_porosity", "pack.porosity_tolerance", "pack.target_stress", "pack.friction_factor", "pack.lubrication_interval", "pack.growth_interval", "pack.max_unbalanced_force", "pack.history_interval", "pack.max_steps", "flow.viscosity", "flow.conductance_factor", "flow.wall_radius_correction", "permeameter.axes", "permeameter.pressure_drop", "permeameter.fluid_density", "permeameter.gravity", "coupling.bulk_modulus", "coupling.remesh_interval", "coupling.remesh_displacement", "coupling.viscous_forces", "coupling.buoyancy", "coupling.fluid_density", "coupling.drag_iterations", "linear_solver.kind", "linear_solver.relative_tolerance", "linear_solver.max_iterations", "linear_solver.max_refinement_steps", "linear_solver.threads", "linear_solver.direct_max_unknowns", "output.directory", "output.name", "output.write_text"});
 }
 
 TEST_CASE("config: docs/config.md documents every resolved key", "[config]") {
@@ -162,7 +167,8 @@ TEST_CASE("config: an unknown top-level key is rejected with a suggestion", "[co
   CHECK(error_of("psd:\n  kind: sieve\n  sieve_diameters: [1 mm, 2 mm]\n  sieve_passing: [0, 1]\n"
                  "clod:\n  n: 3\n") == "case.yaml:5:1: clod (unknown key; did you mean 'cloud'?)");
   CHECK(error_of("solver: {}\n") ==
-        "case.yaml:1:1: solver (unknown key; expected one of psd, cloud, material, dem, pack, output)");
+        "case.yaml:1:1: solver (unknown key; expected one of psd, cloud, material, dem, pack, flow, "
+        "permeameter, coupling, linear_solver, stages, output)");
 }
 
 TEST_CASE("config: a scenario that is not a mapping is rejected", "[config]") {
@@ -229,4 +235,38 @@ TEST_CASE("config: material, dem and pack sections read angles, units and limits
                     Catch::Contains("case.yaml:2:14: dem.time_step = 1 kg (expected a time [s]"));
   CHECK_THROWS_WITH(parse_scenario("pack:\n  friction_factor: 1.2\n", "case.yaml"),
                     Catch::Contains("case.yaml:2:20: pack.friction_factor = 1.2"));
+}
+
+TEST_CASE("config: stages are read in file order with their walls and face pressures", "[config][stages]") {
+  const Scenario s = parse_scenario(
+      "stages:\n  pack: {kind: pack}\n  oedo:\n    kind: consolidation\n    walls:\n"
+      "      z_max: {mode: stress, target_stress: 10 kPa}\n    pressure:\n      z_max: 0 Pa\n"
+      "    load: 5 kPa\n    duration: 20 ms\n  perm: {kind: permeameter}\n",
+      "case.yaml");
+  REQUIRE(s.stages.size() == 3);
+  CHECK(s.stages[0].name == "pack");
+  CHECK(s.stages[1].name == "oedo");
+  CHECK(s.stages[1].kind == p2f::sim::StageKind::consolidation);
+  CHECK(s.stages[1].walls.faces[p2f::z_max].mode == p2f::dem::WallMode::stress);
+  CHECK(s.stages[1].walls.faces[p2f::z_max].target_stress == 1e4);
+  CHECK(s.stages[1].pressure[p2f::z_max].imposed_pressure);
+  CHECK_FALSE(s.stages[1].pressure[p2f::z_min].imposed_pressure);
+  CHECK(s.stages[1].load == 5e3);
+  CHECK(s.stages[1].duration == Approx(0.02));
+  CHECK(s.stages[2].kind == p2f::sim::StageKind::permeameter);
+  // The resolved YAML reads back to the same stages.
+  const Scenario again = parse_scenario(s.resolved_yaml, "<resolved>");
+  REQUIRE(again.stages.size() == 3);
+  CHECK(again.stages[1].pressure[p2f::z_max].imposed_pressure);
+  CHECK(again.stages[1].load == 5e3);
+}
+
+TEST_CASE("config: stage errors name the stage, key and rule", "[config][stages]") {
+  CHECK(error_of("stages:\n  wet:\n    kind: flow\n") ==
+        "case.yaml:2:3: stages.wet.duration = 0 (a coupled stage needs a duration > 0)");
+  CHECK_THAT(error_of("stages:\n  wet:\n    kind: flow\n    duraton: 1 s\n"),
+             Catch::Contains("stages.wet.duraton (unknown key; did you mean 'duration'?)"));
+  CHECK_THAT(error_of("stages:\n  wet:\n    kind: flood\n"), Catch::Contains("stages.wet.kind"));
+  CHECK_THAT(error_of("stages:\n  s:\n    walls:\n      z_top: {mode: stress}\n"),
+             Catch::Contains("stages.s.walls.z_top (unknown key"));
 }

@@ -17,7 +17,7 @@ psd:                          # particle size distribution
   coarse_diameter_max: 3.15 mm
 
 cloud:                        # loose random cloud, the packer's starting point
-  n: 2000                     # number of spheres
+  n: 3000                     # number of spheres
   porosity: 0.7               # in (0.5, 1)
   aspect: [1, 1, 1]           # box edge ratios x:y:z
   seed: 1                     # random generator seed
@@ -32,7 +32,20 @@ pack:                         # growth and lubrication (docs/MODEL.md section 2)
   target_porosity: 0.37
   target_stress: 10 kPa       # mean stress held while the friction decreases
 
+flow:                         # the pore fluid (docs/MODEL.md sections 3-5)
+  viscosity: 1 mPa*s          # water
+
+permeameter:                  # pressure drop between the min and max faces of each axis
+  axes: [0, 1, 2]             # x, y, z
+  pressure_drop: 1 kPa
+
+stages:                       # run in this order (docs/config.md, "stages")
+  pack:
+    kind: pack                # loose cloud, then growth and lubrication (sections above)
+  measure:
+    kind: permeameter         # steady flow on the packed sample
+
 output:
   directory: p2f_out          # created when missing
-  name: default               # files p2f_out/default.h5, default.xdmf, ...
+  name: permeameter           # files p2f_out/permeameter.h5, .xdmf, _packing.h5, ...
   write_text: true            # also default_packing.txt (x y z r per line)

@@ -1,0 +1,123 @@
+// YAML sections of the fluid and the coupled scenarios: `flow`, `permeameter`, `coupling`,
+// `linear_solver` and `stages` (an ordered mapping: stage name -> settings; docs/config.md).
+
+#include "config/detail/sections.hpp"
+
+#include <fmt/format.h>
+
+namespace p2f::config::detail {
+
+void read_section(MapReader& r, pfv::FlowParams& p) {
+  r.quantity("viscosity", p.viscosity, units::viscosity, Positive{});
+  r.number("conductance_factor", p.conductance_factor, Positive{});
+  r.boolean("wall_radius_correction", p.wall_radius_correction);
+  r.finish();
+  r.check([&] { p.validate(); });
+}
+
+void read_section(MapReader& r, pfv::PermeameterParams& p) {
+  std::vector<double> axes(p.axes.begin(), p.axes.end());
+  r.number_list("axes", axes, InRange{0, 2});
+  p.axes.assign(axes.begin(), axes.end());
+  r.quantity("pressure_drop", p.pressure_drop, units::pressure, Positive{});
+  r.quantity("fluid_density", p.fluid_density, units::density, Positive{});
+  r.quantity("gravity", p.gravity, units::acceleration, Positive{});
+  r.finish();
+  r.check([&] { p.validate(); });
+}
+
+void read_section(MapReader& r, sim::CouplingParams& p) {
+  r.quantity("bulk_modulus", p.bulk_modulus, units::pressure, NonNegative{});
+  r.integer("remesh_interval", p.remesh_interval, AtLeast{0});
+  r.number("remesh_displacement", p.remesh_displacement, Positive{});
+  r.boolean("viscous_forces", p.viscous_forces);
+  r.boolean("buoyancy", p.buoyancy);
+  r.quantity("fluid_density", p.fluid_density, units::density, Positive{});
+  r.integer("drag_iterations", p.drag_iterations, AtLeast{1});
+  r.finish();
+  r.check([&] { p.validate(); });
+}
+
+void read_section(MapReader& r, linalg::SolverParams& p) {
+  r.enumeration("kind", p.kind,
+                {{"automatic", linalg::SolverKind::automatic}, {"cholmod", linalg::SolverKind::cholmod},
+                 {"amg_cg", linalg::SolverKind::amg_cg}});
+  r.number("relative_tolerance", p.relative_tolerance, InOpenRange{0.0, 1.0});
+  r.integer("max_iterations", p.max_iterations, AtLeast{1});
+  r.integer("max_refinement_steps", p.max_refinement_steps, AtLeast{0});
+  r.integer("threads", p.threads, AtLeast{0});
+  r.integer("direct_max_unknowns", p.direct_max_unknowns, AtLeast{0});
+  r.finish();
+  r.check([&] { p.validate(); });
+}
+
+namespace {
+
+void read_wall(MapReader& r, dem::WallControl& c) {
+  r.enumeration("mode", c.mode,
+                {{"fixed", dem::WallMode::fixed}, {"velocity", dem::WallMode::velocity}, {"stress", dem::WallMode::stress}});
+  r.quantity("velocity", c.velocity, units::velocity);
+  r.quantity("target_stress", c.target_stress, units::pressure, NonNegative{});
+  r.number("servo_gain", c.servo_gain, Range{0.0, 1.0, false, true});
+  r.quantity("max_velocity", c.max_velocity, units::velocity, NonNegative{});
+  r.finish();
+}
+
+void read_stage(MapReader& r, sim::StageParams& p) {
+  r.enumeration("kind", p.kind,
+                {{"settle", sim::StageKind::settle}, {"pack", sim::StageKind::pack}, {"load", sim::StageKind::load},
+                 {"permeameter", sim::StageKind::permeameter}, {"consolidation", sim::StageKind::consolidation},
+                 {"flow", sim::StageKind::flow}});
+  const bool dem_stage = p.kind == sim::StageKind::settle || p.kind == sim::StageKind::consolidation ||
+                         p.kind == sim::StageKind::flow;
+  const bool coupled = p.kind == sim::StageKind::consolidation || p.kind == sim::StageKind::flow;
+  if (p.kind == sim::StageKind::load) r.string("packing", p.packing);
+  if (dem_stage) {
+    MapReader walls = r.section("walls");
+    for (int w = 0; w < n_walls; ++w) {
+      MapReader face = walls.section(wall_name(w));
+      read_wall(face, p.walls.faces[static_cast<std::size_t>(w)]);
+    }
+    walls.finish();
+    r.number("max_unbalanced_force", p.max_unbalanced_force, InOpenRange{0.0, 1.0});
+    r.integer("max_steps", p.max_steps, AtLeast{1});
+  }
+  if (coupled) {
+    MapReader pressure = r.section("pressure");
+    for (int w = 0; w < n_walls; ++w) {
+      if (!pressure.has(wall_name(w))) continue;
+      auto& f = p.pressure[static_cast<std::size_t>(w)];
+      f.imposed_pressure = true;
+      pressure.quantity(wall_name(w), f.pressure, units::pressure);
+    }
+    pressure.finish();
+    r.quantity("duration", p.duration, units::time, Positive{});
+    r.integer("record_interval", p.record_interval, AtLeast{1});
+    r.integer("output_interval", p.output_interval, AtLeast{0});
+  }
+  if (p.kind == sim::StageKind::consolidation) {
+    r.quantity("load", p.load, units::pressure, Positive{});
+    r.boolean("reference", p.reference);
+    r.integer("layers", p.layers, AtLeast{1});
+  }
+  r.finish();
+  if (coupled && !(p.duration > 0))
+    throw input_error(r.location(), r.path() + ".duration", "0", "a coupled stage needs a duration > 0");
+  if (p.kind == sim::StageKind::load && p.packing.empty())
+    throw input_error(r.location(), r.path() + ".packing", "\"\"", "a load stage needs a packing file");
+}
+
+}  // namespace
+
+void read_stages(MapReader& r, std::vector<sim::StageParams>& stages) {
+  for (const std::string& name : r.keys()) {
+    sim::StageParams p;
+    p.name = name;
+    MapReader s = r.section(name);
+    read_stage(s, p);
+    stages.push_back(std::move(p));
+  }
+  r.finish();
+}
+
+}  // namespace p2f::config::detail

@@ -1,0 +1,306 @@
+#include "sim/stages.hpp"
+
+#include "core/progress.hpp"
+#include "core/timer.hpp"
+#include "dem/engine.hpp"
+#include "dem/measures.hpp"
+#include "io/atomic_file.hpp"
+#include "io/packing_file.hpp"
+#include "io/results_file.hpp"
+#include "sim/oedometer.hpp"
+#include "sim/pore_frame.hpp"
+#include "sim/terzaghi.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+namespace p2f::sim {
+
+namespace {
+
+std::string output_path(const io::OutputParams& out, const std::string& suffix) {
+  return (std::filesystem::path(out.directory) / (out.name + suffix)).string();
+}
+
+/// The sample as it goes from stage to stage.
+struct State {
+  particles::Packing packing;
+  std::optional<dem::DemEngine> engine;  // from the first DEM stage on
+  bool packing_changed = false;
+  /// The packing in the engine's current state.
+  particles::Packing current() const {
+    if (!engine) return packing;
+    particles::Packing p = packing;
+    p.box = engine->walls().box;
+    p.spheres = engine->particles();
+    return p;
+  }
+};
+
+dem::DemEngine& engine_for(State& s, const RunInputs& in, const StageParams& st) {
+  if (!s.engine) s.engine.emplace(s.packing.spheres, s.packing.box, in.material, in.dem, st.walls);
+  else s.engine->wall_params() = st.walls;
+  return *s.engine;
+}
+
+std::vector<io::Field> particle_fields(const particles::ParticleSet& sp) {
+  std::vector<io::Field> f;
+  f.push_back({"fluid_force", "N", {}, sp.external_force});
+  return f;
+}
+
+void write_coupled_frame(io::ResultsWriter& out, const dem::DemEngine& e, const CoupledFlow& flow) {
+  io::PoreFrame pores = pore_mesh_frame(flow.mesh(), e.particles());
+  pores.cell_fields.push_back({"pressure", "Pa", flow.solution().cell_pressure, {}});
+  pores.cell_fields.push_back({"void_volume", "m^3", flow.geometry().void_volume, {}});
+  out.write_frame(e.time(), e.step_count(), e.particles(), particle_fields(e.particles()), &pores);
+}
+
+std::string wall_line(const dem::DemEngine& e) {
+  const dem::WallState& w = e.walls();
+  return fmt::format("wall stresses x {:.4g} / {:.4g}, y {:.4g} / {:.4g}, z {:.4g} / {:.4g} Pa", w.stress(x_min),
+                     w.stress(x_max), w.stress(y_min), w.stress(y_max), w.stress(z_min), w.stress(z_max));
+}
+
+/// A time series as CSV, written atomically.
+void write_csv(const std::string& path, const std::vector<std::string>& columns,
+               const std::vector<std::vector<Real>>& rows) {
+  std::ostringstream s;
+  for (std::size_t c = 0; c < columns.size(); ++c) s << (c ? "," : "") << columns[c];
+  s << "\n";
+  for (const auto& r : rows) {
+    for (std::size_t c = 0; c < r.size(); ++c) s << (c ? "," : "") << fmt::format("{:.10g}", r[c]);
+    s << "\n";
+  }
+  io::write_text_file_atomically(path, s.str());
+}
+
+StageReport run_consolidation(State& s, const RunInputs& in, const StageParams& st, io::ResultsWriter& out) {
+  StageReport rep{st.name, {}, {}};
+  dem::DemEngine& e = engine_for(s, in, st);
+  dem::WallControl& top = e.wall_params().faces[z_max];
+  if (top.mode != dem::WallMode::stress)
+    throw InputError(fmt::format("stages.{}: a consolidation needs walls.z_max.mode = stress (the load is a "
+                                 "step of its target stress)", st.name));
+  const Real s0 = top.target_stress;
+  SettleParams settle_params;
+  settle_params.max_unbalanced_force = st.max_unbalanced_force;
+  settle_params.max_steps = st.max_steps;
+  std::int64_t settle_steps = 0;
+  if (Status r = settle(e, settle_params, &settle_steps); !r.ok()) return {st.name, r.message + "\n", r};
+  const Real height = e.walls().box.size().z();
+  std::string text = fmt::format("  {:<24} {} steps to {:.4g} Pa, height {:.5g} m\n", "settled (dry)", settle_steps,
+                                 e.walls().stress(z_max), height);
+  Real modulus = 0, K = 0, dry_settlement = 0;
+  if (st.reference) {
+    dem::DemEngine dry = e;
+    dry.wall_params().faces[z_max].target_stress = s0 + st.load;
+    if (Status r = settle(dry, settle_params); !r.ok()) return {st.name, r.message + "\n", r};
+    dry_settlement = e.walls().box.hi.z() - dry.walls().box.hi.z();
+    modulus = st.load * height / dry_settlement;
+    pfv::PermeameterParams perm = in.permeameter;
+    perm.axes = {2};
+    const pfv::PermeabilityReport k = pfv::measure_permeability(s.current(), in.flow, perm, in.linear_solver);
+    K = k.axes[0].K;
+    text += fmt::format("  {:<24} M = {:.4g} Pa (dry step of {:.4g} Pa: settlement {:.4g} m)\n  {:<24} K = {:.4g} m^2, "
+                        "K* = {:.4g}\n",
+                        "oedometric modulus", modulus, st.load, dry_settlement, "permeability (z)", K, k.axes[0].K_star);
+  }
+  CoupledFlow flow(in.flow, in.coupling, in.linear_solver);
+  flow.set_conditions(st.pressure);
+  top.target_stress = s0 + st.load;
+  ConsolidationParams cp;
+  cp.duration = st.duration;
+  cp.record_interval = st.record_interval;
+  cp.n_layers = st.layers;
+  Stopwatch clock;
+  const ConsolidationRecord r = consolidate(e, flow, cp);
+  const double seconds = clock.seconds();
+  write_coupled_frame(out, e, flow);
+  s.packing_changed = true;
+  // Time series, with Terzaghi's solution beside when the reference was measured.
+  std::vector<std::string> cols{"time", "settlement", "top_stress", "bottom_stress"};
+  for (int l = 0; l < st.layers; ++l) cols.push_back(fmt::format("pressure_layer{}", l));
+  const Terzaghi tz{height, st.load, st.reference ? K * modulus / in.flow.viscosity : 0.0};
+  if (st.reference) {
+    cols.push_back("terzaghi_settlement");
+    for (int l = 0; l < st.layers; ++l) cols.push_back(fmt::format("terzaghi_layer{}", l));
+  }
+  std::vector<std::vector<Real>> rows;
+  Real settlement_error = 0, pressure_error = 0;
+  const Real z0 = r.layer_height.empty() ? 0.0 : r.layer_height[0] - 0.5 * height / st.layers;
+  for (std::size_t i = 0; i < r.time.size(); ++i) {
+    std::vector<Real> row{r.time[i], r.settlement[i], r.top_stress[i], r.bottom_stress[i]};
+    for (Real p : r.layer_pressure[i]) row.push_back(p);
+    if (st.reference) {
+      const Real U = tz.degree(r.time[i]);
+      row.push_back(U * dry_settlement);
+      settlement_error = std::max(settlement_error, std::abs(r.settlement[i] - U * dry_settlement) / dry_settlement);
+      for (std::size_t l = 0; l < r.layer_height.size(); ++l) {
+        const Real u = tz.pressure(r.layer_height[l] - z0, r.time[i]);
+        row.push_back(u);
+        if (tz.time_factor(r.time[i]) >= 0.02)
+          pressure_error = std::max(pressure_error, std::abs(r.layer_pressure[i][l] - u) / st.load);
+      }
+    }
+    rows.push_back(std::move(row));
+  }
+  const std::string csv = output_path(in.output, "_" + st.name + ".csv");
+  write_csv(csv, cols, rows);
+  const CouplingTimes& t = flow.times();
+  text += fmt::format("  {:<24} {} coupled steps in {:.2f} s ({:.3g} ms/step: volume rates {:.3g}, solve {:.3g}, "
+                      "forces {:.3g}, remesh {:.3g} s in {} remeshes), dt {:.3g} s, drag rate {:.3g} 1/s\n",
+                      "coupled run", t.steps, seconds, 1e3 * seconds / std::max<std::int64_t>(1, t.steps),
+                      t.volume_rates, t.solve, t.forces, t.remesh, t.remeshes, e.time_step(), flow.drag_rate());
+  text += fmt::format("  {:<24} {:.4g} m at t = {:.4g} s; {}\n  {:<24} {:.2g}\n", "settlement", r.settlement.back(),
+                      r.time.back(), wall_line(e), "worst mass balance", r.worst_mass_balance);
+  if (st.reference)
+    text += fmt::format("  {:<24} c_v = {:.4g} m^2/s, T_end = {:.3g}; largest error: settlement {:.1f} %, pore "
+                        "pressure {:.1f} % of the load (T >= 0.02)\n",
+                        "Terzaghi", tz.consolidation_coefficient, tz.time_factor(r.time.back()),
+                        100 * settlement_error, 100 * pressure_error);
+  text += fmt::format("  {:<24} {}\n", "time series", csv);
+  rep.text = text;
+  rep.status = r.status;
+  return rep;
+}
+
+StageReport run_flow(State& s, const RunInputs& in, const StageParams& st, io::ResultsWriter& out) {
+  dem::DemEngine& e = engine_for(s, in, st);
+  CoupledFlow flow(in.flow, in.coupling, in.linear_solver);
+  flow.set_conditions(st.pressure);
+  std::vector<std::vector<Real>> rows;
+  const Real t0 = e.time();
+  Stopwatch clock;
+  Status status;
+  std::int64_t n = 0;
+  while (e.time() - t0 < st.duration) {
+    flow.before_step(e);
+    if (n % st.record_interval == 0) {
+      std::vector<Real> row{e.time() - t0};
+      for (Real q : flow.solution().face_inflow) row.push_back(q);
+      for (int w = 0; w < n_walls; ++w) row.push_back(e.walls().stress(w));
+      rows.push_back(std::move(row));
+    }
+    if (st.output_interval > 0 && n % st.output_interval == 0) write_coupled_frame(out, e, flow);
+    status = e.step();
+    ++n;
+    if (!status.ok()) break;
+  }
+  flow.before_step(e);
+  write_coupled_frame(out, e, flow);
+  s.packing_changed = true;
+  std::vector<std::string> cols{"time"};
+  for (int w = 0; w < n_walls; ++w) cols.push_back(std::string("inflow_") + std::string(wall_name(w)));
+  for (int w = 0; w < n_walls; ++w) cols.push_back(std::string("stress_") + std::string(wall_name(w)));
+  const std::string csv = output_path(in.output, "_" + st.name + ".csv");
+  write_csv(csv, cols, rows);
+  const pfv::FlowSolution& f = flow.solution();
+  const CouplingTimes& t = flow.times();
+  std::string text = fmt::format(
+      "  {:<24} {} coupled steps in {:.2f} s (volume rates {:.3g}, solve {:.3g}, forces {:.3g}, remesh {:.3g} s), "
+      "dt {:.3g} s\n  {:<24} x {:.4g} / {:.4g}, y {:.4g} / {:.4g}, z {:.4g} / {:.4g} m^3/s; worst mass balance {:.2g}\n"
+      "  {:<24} {}\n",
+      "coupled run", t.steps, clock.seconds(), t.volume_rates, t.solve, t.forces, t.remesh, e.time_step(), "inflow",
+      f.face_inflow[0], f.face_inflow[1], f.face_inflow[2], f.face_inflow[3], f.face_inflow[4], f.face_inflow[5],
+      flow.worst_mass_balance(), "time series", csv);
+  return {st.name, text, status};
+}
+
+}  // namespace
+
+std::vector<StageReport> run_stages(const RunInputs& in, ProgressStyle style) {
+  std::vector<StageParams> stages = in.stages;
+  if (stages.empty()) {
+    StageParams p;
+    p.name = "pack";
+    p.kind = StageKind::pack;
+    stages.push_back(p);
+  }
+  io::ResultsWriter out(output_path(in.output, ".h5"), in.metadata);
+  State s;
+  std::vector<StageReport> reports;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const StageParams& st = stages[i];
+    spdlog::info("stage {}/{}: {}", i + 1, stages.size(), st.name);
+    Stopwatch clock;
+    StageReport rep{st.name, {}, {}};
+    switch (st.kind) {
+      case StageKind::pack: {
+        particles::Packing cloud;
+        {
+          Progress progress("loose cloud", in.cloud.n, "spheres", style);
+          cloud = particles::make_loose_cloud(in.psd, in.cloud, &progress);
+        }
+        out.write_frame(0.0, 0, cloud.spheres);
+        packing::PackResult packed;
+        {
+          Progress progress("packing (porosity)", 1000, "per mille", style);
+          packed = packing::pack(cloud, in.material, in.dem, in.pack, &progress);
+        }
+        s.packing = packed.packing;
+        s.engine.reset();
+        s.packing_changed = true;
+        out.write_frame(packed.final_measures.time, packed.steps, s.packing.spheres);
+        io::write_packing(output_path(in.output, "_packing.h5"), s.packing, in.metadata, packed.history);
+        if (in.output.write_text) io::write_packing_text(output_path(in.output, "_packing.txt"), s.packing);
+        rep.text = fmt::format("  {:<24} {} spheres, porosity {:.4f} (target {:.4f}), {} steps, {:.1f} s\n",
+                               "packed", s.packing.spheres.n(), particles::porosity(s.packing), in.pack.target_porosity,
+                               packed.steps, packed.wall_seconds);
+        rep.status = packed.status;
+        s.packing_changed = false;  // just written
+        break;
+      }
+      case StageKind::load: {
+        s.packing = io::read_packing_any(st.packing);
+        s.engine.reset();
+        out.write_frame(0.0, 0, s.packing.spheres);
+        rep.text = fmt::format("  {:<24} {} spheres from {}, porosity {:.4f}\n", "loaded", s.packing.spheres.n(),
+                               st.packing, particles::porosity(s.packing));
+        break;
+      }
+      case StageKind::settle: {
+        dem::DemEngine& e = engine_for(s, in, st);
+        SettleParams p;
+        p.max_unbalanced_force = st.max_unbalanced_force;
+        p.max_steps = st.max_steps;
+        std::int64_t steps = 0;
+        rep.status = settle(e, p, &steps);
+        out.write_frame(e.time(), e.step_count(), e.particles());
+        s.packing_changed = true;
+        const dem::DemMeasures m = dem::measure(e);
+        rep.text = fmt::format("  {:<24} {} steps, unbalanced force {:.3g}, porosity {:.4f}; {}\n", "settled", steps,
+                               m.unbalanced_force, m.porosity, wall_line(e));
+        break;
+      }
+      case StageKind::permeameter: {
+        const pfv::PermeabilityReport r = pfv::measure_permeability(s.current(), in.flow, in.permeameter, in.linear_solver);
+        static constexpr const char* axis_name[3] = {"x", "y", "z"};
+        rep.text = fmt::format("  {:<24} porosity {:.4f}, D* {:.4g} m, {} cells, {} pores\n", "sample",
+                               r.measures.porosity, r.measures.d_star, r.n_cells, r.n_pores);
+        for (const pfv::AxisPermeability& a : r.axes)
+          rep.text += fmt::format("  {:<24} K = {:.4g} m^2, K* = {:.4g}, k = {:.4g} m/s, mass balance {:.2g}\n",
+                                  fmt::format("permeability ({})", axis_name[a.axis]), a.K, a.K_star,
+                                  a.hydraulic_conductivity, a.mass_balance);
+        for (const pfv::Estimate& est : r.estimates)
+          rep.text += fmt::format("  {:<24} K = {:.4g} m^2, K* = {:.4g}\n", est.name, est.K, est.K_star);
+        break;
+      }
+      case StageKind::consolidation: rep = run_consolidation(s, in, st, out); break;
+      case StageKind::flow: rep = run_flow(s, in, st, out); break;
+    }
+    rep.text += fmt::format("  {:<24} {:.2f} s\n", "stage time", clock.seconds());
+    reports.push_back(rep);
+    if (!rep.status.ok()) break;
+  }
+  if (s.packing_changed && s.engine)
+    io::write_packing(output_path(in.output, "_packing.h5"), s.current(), in.metadata, {});
+  out.finish();
+  return reports;
+}
+
+}  // namespace p2f::sim

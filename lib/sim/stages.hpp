@@ -1,0 +1,98 @@
+#pragma once
+/// \file Scenario stages (YAML section `stages`, an ordered mapping from stage name to its
+/// settings; docs/config.md) and the runner that executes them in order on one sample.
+///
+/// Kinds:
+///   pack          loose cloud + growth and lubrication (sections psd, cloud, pack)
+///   load          read a packing file (`packing`)
+///   settle        dry DEM under the stage's wall controls until equilibrium
+///   permeameter   steady permeability of the current sample (section permeameter)
+///   consolidation a load step `load` on the top wall with the stage's drained faces, coupled
+///                 DEM-PFV for `duration`; with `reference: true` also the dry load step (the
+///                 sample's own oedometric modulus M) and a permeameter along z (K), compared
+///                 with Terzaghi's solution (c_v = K M / mu)
+///   flow          coupled DEM-PFV for `duration` with the stage's walls and face pressures
+///                 (permeameter under load, injection through a face)
+/// Model no more than the scene needs: dry stages carry no fluid, the mesh exists only in
+/// coupled stages and is rebuilt only when something moved.
+
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "dem/dem_params.hpp"
+#include "dem/walls.hpp"
+#include "io/metadata.hpp"
+#include "io/output_params.hpp"
+#include "linalg/spd_solver.hpp"
+#include "packing/packer.hpp"
+#include "particles/loose_cloud.hpp"
+#include "particles/material.hpp"
+#include "particles/psd.hpp"
+#include "pfv/flow_params.hpp"
+#include "pfv/permeability.hpp"
+#include "sim/coupled_flow.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace p2f::sim {
+
+enum class StageKind { pack, load, settle, permeameter, consolidation, flow };
+
+/// One stage (YAML `stages.<name>`).
+struct StageParams {
+  std::string name;
+  StageKind kind = StageKind::settle;
+  /// load: packing file (HDF5 or `x y z r` text).
+  std::string packing;
+  /// settle, consolidation, flow: wall controls (YAML `walls.<face>`; default fixed).
+  dem::WallParams walls;
+  /// consolidation, flow: faces with an imposed pressure (YAML `pressure.<face>`); others no flux.
+  pfv::BoundaryConditions pressure{};
+  /// consolidation, flow: simulated time [s], > 0.
+  Real duration = 0.0;
+  /// consolidation: stress step on the top wall (z_max) over its settled stress [Pa], > 0.
+  Real load = 0.0;
+  /// consolidation: also run the dry load step and the permeameter for the Terzaghi reference.
+  bool reference = true;
+  /// consolidation: layers of the recorded pressure profile [-].
+  int layers = 8;
+  /// consolidation, flow: steps between records of the time series [-].
+  std::int64_t record_interval = 50;
+  /// consolidation, flow: steps between result frames (spheres and pores) [-]; 0: end only.
+  std::int64_t output_interval = 0;
+  /// settle: equilibrium criteria.
+  Real max_unbalanced_force = 0.01;
+  std::int64_t max_steps = 500000;
+};
+
+/// Everything a run needs.
+struct RunInputs {
+  particles::PsdParams psd;
+  particles::LooseCloudParams cloud;
+  particles::Material material;
+  dem::DemParams dem;
+  packing::PackParams pack;
+  pfv::FlowParams flow;
+  pfv::PermeameterParams permeameter;
+  CouplingParams coupling;
+  linalg::SolverParams linear_solver;
+  io::OutputParams output;
+  std::vector<StageParams> stages;  ///< Empty: one `pack` stage.
+  io::FileMetadata metadata;
+};
+
+/// What a stage reports (one block of the run's summary).
+struct StageReport {
+  std::string name;
+  std::string text;   ///< Lines for the terminal.
+  Status status;
+};
+
+/// Runs every stage in order, writing `<dir>/<name>.h5` (+ .xdmf) with a frame per stage end
+/// (and per output_interval in coupled stages), `<name>_packing.h5` after the last stage that
+/// changed the packing, and `<name>_<stage>.csv` time series for coupled stages. Stops at the
+/// first stage that fails (the results written so far are kept) and returns the reports.
+std::vector<StageReport> run_stages(const RunInputs& inputs, ProgressStyle progress);
+
+}  // namespace p2f::sim
