@@ -22,6 +22,7 @@ void CouplingParams::validate() const {
     throw bad("remesh_displacement", remesh_displacement, "must be > 0");
   if (!(fluid_density > 0) || !std::isfinite(fluid_density)) throw bad("fluid_density", fluid_density, "must be > 0");
   if (drag_iterations < 1) throw bad("drag_iterations", drag_iterations, "must be >= 1");
+  if (solve_interval < 1) throw bad("solve_interval", static_cast<double>(solve_interval), "must be >= 1");
 }
 
 /// Everything built per mesh.
@@ -114,14 +115,15 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
   mesh_ = std::move(next);
   ++times_.remeshes;
   drag_rate_ = estimate_drag_rate(engine);
-  engine.set_drag_rate(drag_rate_);
+  engine.set_drag_rate(drag_rate_ * static_cast<Real>(coupling_.solve_interval));
   const Real stable = engine.stable_time_step();
   if (engine.params().time_step > 0 && engine.params().time_step > stable)
     throw RunError(fmt::format(
         "coupled flow: dem.time_step = {:.4g} s exceeds the coupled stable step {:.4g} s (contact "
-        "critical step {:.4g} s, fluid drag rate {:.4g} 1/s with viscosity {:g} Pa s); lower "
-        "dem.time_step or set it to 0 (automatic)",
-        engine.params().time_step, stable, engine.critical_time_step(), drag_rate_, flow_.viscosity));
+        "critical step {:.4g} s, fluid drag rate {:.4g} 1/s with viscosity {:g} Pa s, solved every {} "
+        "steps); lower dem.time_step or set it to 0 (automatic)",
+        engine.params().time_step, stable, engine.critical_time_step(), drag_rate_, flow_.viscosity,
+        coupling_.solve_interval));
   times_.remesh += clock.seconds();
   spdlog::debug("coupled flow: remesh at step {}: {} cells, {} pores, drag rate {:.4g} 1/s, stable step {:.4g} s "
                 "(contacts alone {:.4g} s), {:.3f} s",
@@ -175,7 +177,15 @@ Real CoupledFlow::estimate_drag_rate(const dem::DemEngine& engine) {
 }
 
 void CoupledFlow::before_step(dem::DemEngine& engine) {
-  if (remesh_due(engine)) remesh(engine);
+  bool fresh = false;
+  if (remesh_due(engine)) {
+    remesh(engine);
+    fresh = true;
+  }
+  ++times_.steps;
+  // Between solves the forces of the last one stay in the engine's external forces.
+  if (!fresh && last_solve_step_ >= 0 && engine.step_count() - last_solve_step_ < coupling_.solve_interval) return;
+  last_solve_step_ = engine.step_count();
   particles::ParticleSet& sp = engine.particles();
   Stopwatch clock;
   pfv::cell_volume_rates(mesh_->mesh, mesh_->volumes, sp.velocity, engine.walls().velocity, rates_);
@@ -202,7 +212,7 @@ void CoupledFlow::before_step(dem::DemEngine& engine) {
   }
   engine.set_wall_external_force(wall_force);
   times_.forces += clock.seconds();
-  ++times_.steps;
+  ++times_.solves;
 }
 
 }  // namespace p2f::sim

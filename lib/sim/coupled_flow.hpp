@@ -39,6 +39,12 @@ struct CouplingParams {
   bool buoyancy = false;
   /// Fluid density [kg/m^3], > 0 (buoyancy).
   Real fluid_density = 1000.0;
+  /// Solve the pressures every this many steps [-], >= 1; the forces are held in between. The
+  /// drag rate given to the engine is multiplied by it (a force held for k steps acts as a k
+  /// times stiffer explicit drag), so the time step stays stable. 1: every step (exact mass
+  /// balance of every step); with water the drag is weak (lambda dt ~ 1e-3) and 10 costs nothing
+  /// in stability.
+  std::int64_t solve_interval = 1;
   /// Power iterations of the drag-rate estimate per remesh [-], >= 1.
   int drag_iterations = 12;
 
@@ -48,7 +54,7 @@ struct CouplingParams {
 /// Wall-clock time of each phase of the coupled steps [s].
 struct CouplingTimes {
   double volume_rates = 0, solve = 0, forces = 0, remesh = 0;
-  std::int64_t steps = 0, remeshes = 0, factorisations = 0;
+  std::int64_t steps = 0, solves = 0, remeshes = 0, factorisations = 0;
 };
 
 class CoupledFlow {
@@ -92,6 +98,7 @@ class CoupledFlow {
   std::vector<Vec3> forces_;
   Real drag_rate_ = 0.0;
   Real worst_mass_balance_ = 0.0;
+  std::int64_t last_solve_step_ = -1;
   CouplingTimes times_;
 };
 

@@ -119,11 +119,17 @@ case "$case_name" in
     # Every file in config/ runs, shortened to a few hundred spheres.
     for f in "$src"/config/*.yaml; do
       # (400 spheres jam looser than the full sample: the target is relaxed to 0.47.)
+      # Coupled stages run 1 ms of simulated time.
       sed -e 's/^\(  n:\) *[0-9]*/\1 400/' -e 's/^\(  directory:\).*/\1 out/' \
-          -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.47/' "$f" > short.yaml
+          -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.47/' -e 's/^\(    duration:\).*/\1 1 ms/' "$f" > short.yaml
       run_p2f 0 validate short.yaml
       run_p2f 0 pack short.yaml -o "p_$(basename "$f" .yaml).h5"
-    done ;;
+      if grep -q '^stages:' short.yaml; then
+        run_p2f 0 run short.yaml
+        contains "stage"; contains "wall time"
+      fi
+    done
+    ls out/*.h5 out/*.xdmf > /dev/null ;;
   info_describes_packing)
     small_case
     run_p2f 0 pack small.yaml -o p.h5

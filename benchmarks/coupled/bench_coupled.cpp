@@ -1,0 +1,90 @@
+/// \file Coupled DEM-PFV step cost against a dry DEM step on the same dense packing.
+///
+///   bench_coupled <packing.txt|.h5> <steps> <threads> [viscosity] [solve_interval]
+///
+/// Loads the packing (e.g. benchmarks/results/packings/dem_<kind>_<n>.txt from bench_dem make),
+/// builds a DemEngine (E = 1e7, alpha = 0.5, friction 30 deg, density 2500, fixed frictionless
+/// walls at the packing's box, damping 0.2, automatic step), times `steps` dry steps, then
+/// `steps` coupled steps (water by default, drained top face, impermeable elsewhere, CHOLMOD:
+/// one factorisation per mesh, one back-substitution per step) split into DEM, volume rates,
+/// solve, forces, and the first mesh (triangulation + geometry + operators + analysis +
+/// factorisation + drag-rate estimate). Prints one CSV line (header with P2F_BENCH_HEADER=1):
+///   n,threads,solve_interval,steps,cells,dry_ms,coupled_ms,dem_ms,volume_rates_ms,solve_ms,forces_ms,
+///   first_mesh_s,remeshes,ratio,dt_dry,dt_coupled,drag_rate
+
+#include "core/timer.hpp"
+#include "dem/engine.hpp"
+#include "io/packing_file.hpp"
+#include "sim/coupled_flow.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <numbers>
+#include <string>
+
+using namespace p2f;
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    fmt::print(stderr, "usage: bench_coupled <packing> <steps> <threads> [viscosity]\n");
+    return 2;
+  }
+  spdlog::set_level(spdlog::level::warn);
+  const particles::Packing p = io::read_packing_any(argv[1]);
+  const long steps = std::stol(argv[2]);
+  const int threads = std::stoi(argv[3]);
+  pfv::FlowParams flow;
+  if (argc > 4) flow.viscosity = std::stod(argv[4]);
+  sim::CouplingParams cp;
+  if (argc > 5) cp.solve_interval = std::stol(argv[5]);
+  particles::Material material;
+  material.friction_angle = 30.0 * std::numbers::pi / 180.0;
+  dem::DemParams dp;
+  dp.threads = threads;
+  dem::DemEngine dry(p.spheres, p.box, material, dp);
+  dry.run(20);
+  Stopwatch clock;
+  dry.run(steps);
+  const double dry_s = clock.seconds();
+
+  dem::DemEngine wet(p.spheres, p.box, material, dp);
+  wet.run(20);
+  linalg::SolverParams solver;
+  solver.kind = linalg::SolverKind::cholmod;
+  sim::CoupledFlow coupled(flow, cp, solver);
+  pfv::BoundaryConditions bc{};
+  bc[z_max] = {true, 0.0};
+  coupled.set_conditions(bc);
+  clock.restart();
+  coupled.remesh(wet);
+  const double first_mesh_s = clock.seconds();
+  const sim::CouplingTimes before = coupled.times();
+  double dem_s = 0;
+  clock.restart();
+  for (long i = 0; i < steps; ++i) {
+    coupled.before_step(wet);
+    Stopwatch d;
+    if (!wet.step().ok()) {
+      fmt::print(stderr, "unstable\n");
+      return 1;
+    }
+    dem_s += d.seconds();
+  }
+  const double coupled_s = clock.seconds();
+  const pfv::FlowSolution& last = coupled.solution();
+  fmt::print(stderr, "last solve: {}; assemble {:.3g} s, fluxes {:.3g} s\n", last.solver.summary(), last.assemble_s,
+             last.flux_s);
+  const sim::CouplingTimes& t = coupled.times();
+  if (std::getenv("P2F_BENCH_HEADER"))
+    fmt::print("n,threads,solve_interval,steps,cells,dry_ms,coupled_ms,dem_ms,volume_rates_ms,solve_ms,forces_ms,first_mesh_s,"
+               "remeshes,ratio,dt_dry,dt_coupled,drag_rate\n");
+  const double ms = 1e3 / static_cast<double>(steps);
+  fmt::print("{},{},{},{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{},{:.3g},{:.4g},{:.4g},{:.4g}\n",
+             p.spheres.n(), threads, cp.solve_interval, steps, coupled.mesh().n_cells(), dry_s * ms, coupled_s * ms, dem_s * ms,
+             (t.volume_rates - before.volume_rates) * ms, (t.solve - before.solve) * ms,
+             (t.forces - before.forces) * ms, first_mesh_s, t.remeshes - 1, coupled_s / dry_s, dry.time_step(),
+             wet.time_step(), coupled.drag_rate());
+  return 0;
+}
