@@ -71,6 +71,11 @@ void ParticleSet::set_density(Real density) {
   }
 }
 
+void ParticleSet::set_next_id(ParticleId next) {
+  assert(std::all_of(id.begin(), id.end(), [next](ParticleId k) { return k < next; }));
+  next_id_ = next;
+}
+
 std::ptrdiff_t ParticleSet::find(ParticleId pid) const {
   const auto it = std::find(id.begin(), id.end(), pid);
   return it == id.end() ? -1 : it - id.begin();

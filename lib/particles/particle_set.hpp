@@ -33,6 +33,8 @@ class ParticleSet {
   std::ptrdiff_t find(ParticleId pid) const;
   /// The id that add() gives the next sphere.
   ParticleId next_id() const { return next_id_; }
+  /// Sets next_id() (restoring a saved set). `next` must exceed every id present.
+  void set_next_id(ParticleId next);
   /// Checks that all arrays have the same size and ids are unique; returns false otherwise.
   bool check_invariants() const;
 

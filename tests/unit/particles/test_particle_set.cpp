@@ -57,3 +57,13 @@ TEST_CASE("particles: resize zero-fills and assigns fresh ids", "[particles]") {
   CHECK(s.radius[2] == 0.0);
   CHECK(s.check_invariants());
 }
+
+TEST_CASE("particles: set_next_id restores the id that add gives next", "[particles]") {
+  ParticleSet s;
+  s.add(Vec3::Zero(), 1.0, 1.0, 4);
+  CHECK(s.next_id() == 5);
+  s.set_next_id(12);
+  CHECK(s.next_id() == 12);
+  CHECK(s.id[s.add(Vec3::Zero(), 1.0)] == 12);
+  CHECK(s.next_id() == 13);
+}
