@@ -31,6 +31,13 @@ bool exceeds_budget(Real held, Real budget, Real magnitude) {
   return held > 2.0 * std::max(budget, 0.0) + 0.5 * magnitude + std::numeric_limits<Real>::min();
 }
 
+/// Threads of an engine with `n` spheres for the setting `threads` (0: automatic). Below a few
+/// thousand spheres a parallel region costs more than it saves; the results do not depend on
+/// the thread count, so the automatic choice is free to differ.
+int thread_count(int threads, std::size_t n) {
+  return threads > 0 ? threads : (n < 4096 ? 1 : omp_get_max_threads());
+}
+
 }  // namespace
 
 DemEngine::DemEngine(particles::ParticleSet spheres, const Box& box, const particles::Material& material,
@@ -50,9 +57,7 @@ DemEngine::DemEngine(particles::ParticleSet spheres, const Box& box, const parti
                                    spheres_.id[i], x[0], x[1], x[2], spheres_.radius[i]));
     }
   }
-  // Below a few thousand spheres a parallel region costs more than it saves; the results do
-  // not depend on the thread count, so the automatic choice is free to differ.
-  threads_ = params_.threads > 0 ? params_.threads : (spheres_.n() < 4096 ? 1 : omp_get_max_threads());
+  threads_ = thread_count(params_.threads, spheres_.n());
   walls_.box = box;
   spheres_.set_density(material_.density);
   sort_spatially();
@@ -70,6 +75,59 @@ DemEngine::DemEngine(particles::ParticleSet spheres, const Box& box, const parti
   step_potential_ = initial_potential_;
   const EnergyBalance e = energy();
   initial_energy_ = e.kinetic + e.elastic;
+}
+
+DemEngine DemEngine::restore(EngineSnapshot snapshot) {
+  snapshot.validate();
+  DemEngine e;
+  e.spheres_ = std::move(snapshot.spheres);
+  e.material_ = snapshot.material;
+  e.params_ = snapshot.params;
+  e.wall_params_ = snapshot.wall_params;
+  e.walls_ = snapshot.walls;
+  e.pairs_ = std::move(snapshot.pairs);
+  e.wall_slots_ = std::move(snapshot.wall_contacts);
+  e.broad_phase_ = snapshot.broad_phase;
+  e.threads_ = thread_count(e.params_.threads, e.spheres_.n());
+  VerletState& v = snapshot.verlet;
+  e.margin_ = v.margin;
+  e.min_radius_ = v.min_radius;
+  e.needs_rebuild_ = v.needs_rebuild;
+  e.reference_position_ = std::move(v.reference_position);
+  e.reference_radius_ = std::move(v.reference_radius);
+  e.reference_box_ = v.reference_box;
+  e.max_travel_ = v.max_travel;
+  e.initial_energy_ = snapshot.energy.initial;
+  e.initial_potential_ = snapshot.energy.initial_potential;
+  e.work_in_ = snapshot.energy.work_in;
+  e.step_kinetic_ = snapshot.energy.step_kinetic;
+  e.step_potential_ = snapshot.energy.step_potential;
+  e.dt_ = snapshot.time_step;
+  e.time_ = snapshot.time;
+  e.step_count_ = snapshot.step_count;
+  e.n_rebuilds_ = snapshot.n_rebuilds;
+  e.warned_time_step_ = snapshot.warned_time_step;
+  return e;
+}
+
+EngineSnapshot DemEngine::snapshot() const {
+  EngineSnapshot s;
+  s.spheres = spheres_;
+  s.material = material_;
+  s.params = params_;
+  s.wall_params = wall_params_;
+  s.walls = walls_;
+  s.pairs = pairs_;
+  s.wall_contacts = wall_slots_;
+  s.broad_phase = broad_phase_;
+  s.verlet = {reference_position_, reference_radius_, reference_box_, max_travel_, margin_, min_radius_, needs_rebuild_};
+  s.energy = {initial_energy_, initial_potential_, work_in_, step_kinetic_, step_potential_};
+  s.time_step = dt_;
+  s.time = time_;
+  s.step_count = step_count_;
+  s.n_rebuilds = n_rebuilds_;
+  s.warned_time_step = warned_time_step_;
+  return s;
 }
 
 void DemEngine::sort_spatially() {

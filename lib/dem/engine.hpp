@@ -19,6 +19,7 @@
 #include "dem/broad_phase.hpp"
 #include "dem/contacts.hpp"
 #include "dem/dem_params.hpp"
+#include "dem/engine_snapshot.hpp"
 #include "dem/walls.hpp"
 #include "particles/material.hpp"
 #include "particles/particle_set.hpp"
@@ -51,6 +52,15 @@ class DemEngine {
   /// InputError for invalid parameters or a sphere centre outside the box.
   DemEngine(particles::ParticleSet spheres, const Box& box, const particles::Material& material,
             const DemParams& params, const WallParams& walls = {});
+
+  /// Rebuilds the engine that `snapshot` was taken of, exactly: no re-sorting, no neighbour
+  /// search, no initial force pass, so that stepping it gives bit for bit what stepping the
+  /// original would have given (for any thread count: the trajectory does not depend on it).
+  /// Throws InputError naming the first broken rule when the snapshot is inconsistent
+  /// (EngineSnapshot::validate()).
+  static DemEngine restore(EngineSnapshot snapshot);
+  /// The complete state between two steps (a copy, O(spheres + slots)).
+  EngineSnapshot snapshot() const;
 
   /// Advances up to `n_steps` steps; stops early (status unstable) when a check fails.
   Status run(std::int64_t n_steps, Progress* progress = nullptr);
@@ -110,6 +120,7 @@ class DemEngine {
   std::size_t n_wall_contacts() const;
 
  private:
+  DemEngine() = default;  // for restore()
   detail::ForceInput force_input() const;
   void sort_spatially();
   void rebuild();
