@@ -22,6 +22,8 @@ namespace {
 using detail::DatasetInfo;
 using detail::Handle;
 using detail::ObjectKind;
+using detail::require_dataset;
+using detail::require_shape;
 using detail::Shape;
 
 // ---- writing ---------------------------------------------------------------
@@ -31,7 +33,7 @@ using detail::Shape;
 void check_history(const History& history) {
   std::size_t rows = history.empty() ? 0 : history.begin()->second.size();
   for (const auto& [name, values] : history) {
-    if (name.empty() || name == "." || name.find('/') != std::string::npos)
+    if (!detail::is_link_name(name))
       throw RunError(fmt::format("history column name '{}' must be non-empty, not '.', "
                                  "without '/'", name));
     if (values.size() != rows)
@@ -76,45 +78,19 @@ void write_history(hid_t file, const History& history) {
 
 // ---- reading ---------------------------------------------------------------
 
-std::string class_name(H5T_class_t c) {
-  switch (c) {
-    case H5T_INTEGER: return "integer";
-    case H5T_FLOAT: return "floating-point";
-    case H5T_STRING: return "string";
-    default: return "non-numeric";
-  }
-}
-
-/// The dataset `name` of class `cls`; InputError naming file and dataset otherwise.
-DatasetInfo require(hid_t file, const std::string& path, const std::string& name, H5T_class_t cls) {
-  if (detail::object_kind(file, name) != ObjectKind::dataset)
-    throw input_error({path}, "", name, "missing dataset");
-  DatasetInfo info = detail::dataset_info(file, name);
-  if (info.type_class != cls)
-    throw input_error({path}, name, class_name(info.type_class) + " data",
-                      fmt::format("must be {} {} dataset", cls == H5T_INTEGER ? "an" : "a",
-                                  class_name(cls)));
-  return info;
-}
-
-void require_shape(const std::string& path, const std::string& name, const DatasetInfo& info,
-                   const Shape& expected, std::string_view reason) {
-  if (info.shape != expected)
-    throw input_error({path}, name, "shape " + detail::shape_str(info.shape),
-                      fmt::format("must have shape {}{}", detail::shape_str(expected), reason));
-}
-
 detail::PackingArrays read_arrays(hid_t file, const std::string& path) {
   for (const char* name : {"/box/lo", "/box/hi"})
-    require_shape(path, name, require(file, path, name, H5T_FLOAT), {3}, "");
-  const DatasetInfo pos = require(file, path, "/spheres/position", H5T_FLOAT);
+    require_shape(path, name, require_dataset(file, path, name, H5T_FLOAT), {3}, "");
+  const DatasetInfo pos = require_dataset(file, path, "/spheres/position", H5T_FLOAT);
   if (pos.shape.size() != 2 || pos.shape[1] != 3)
     throw input_error({path}, "/spheres/position", "shape " + detail::shape_str(pos.shape),
                       "must have shape (N, 3)");
   const Shape n{pos.shape[0]};
   const std::string like = fmt::format(", one per sphere of /spheres/position");
-  require_shape(path, "/spheres/radius", require(file, path, "/spheres/radius", H5T_FLOAT), n, like);
-  require_shape(path, "/spheres/id", require(file, path, "/spheres/id", H5T_INTEGER), n, like);
+  require_shape(path, "/spheres/radius",
+                require_dataset(file, path, "/spheres/radius", H5T_FLOAT), n, like);
+  require_shape(path, "/spheres/id", require_dataset(file, path, "/spheres/id", H5T_INTEGER), n,
+                like);
   detail::PackingArrays a;
   a.lo = detail::read_doubles(file, "/box/lo");
   a.hi = detail::read_doubles(file, "/box/hi");
@@ -127,7 +103,7 @@ detail::PackingArrays read_arrays(hid_t file, const std::string& path) {
 
 /// A float dataset of shape (k) with finite values.
 std::vector<double> read_finite_column(hid_t file, const std::string& path, const std::string& name) {
-  const DatasetInfo info = require(file, path, name, H5T_FLOAT);
+  const DatasetInfo info = require_dataset(file, path, name, H5T_FLOAT);
   if (info.shape.size() != 1)
     throw input_error({path}, name, "shape " + detail::shape_str(info.shape), "must be 1-dimensional");
   std::vector<double> v = detail::read_doubles(file, name);
@@ -168,7 +144,7 @@ History read_history(hid_t file, const std::string& path) {
   for (const detail::Child& child : detail::children(g.get())) {
     const std::string name = "/history/" + child.name;
     if (child.kind != ObjectKind::dataset) throw input_error({path}, "", name, "must be a dataset");
-    const DatasetInfo info = require(file, path, name, H5T_FLOAT);
+    const DatasetInfo info = require_dataset(file, path, name, H5T_FLOAT);
     const Shape rows = history.empty() ? Shape{info.n_elements()}
                                        : Shape{history.begin()->second.size()};
     require_shape(path, name, info, rows,

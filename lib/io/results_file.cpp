@@ -23,7 +23,7 @@ void check_fields(const std::vector<Field>& fields, std::size_t n, std::string_v
                   const std::vector<std::string_view>& reserved) {
   std::set<std::string_view> seen(reserved.begin(), reserved.end());
   for (const Field& f : fields) {
-    if (f.name.empty() || f.name == "." || f.name.find('/') != std::string::npos)
+    if (!detail::is_link_name(f.name))
       throw RunError(fmt::format("{} field name '{}' must be non-empty, not '.', without '/'",
                                  what, f.name));
     if (!seen.insert(f.name).second)

@@ -15,6 +15,15 @@ std::string kind_of(std::string_view format) {
   return std::string(format.starts_with(prefix) ? format.substr(prefix.size()) : format);
 }
 
+std::string class_name(H5T_class_t c) {
+  switch (c) {
+    case H5T_INTEGER: return "integer";
+    case H5T_FLOAT: return "floating-point";
+    case H5T_STRING: return "string";
+    default: return "non-numeric";
+  }
+}
+
 }  // namespace
 
 void write_header(hid_t file, std::string_view format, const FileMetadata& meta) {
@@ -73,6 +82,25 @@ std::string pore2field_format(hid_t file, const std::string& path) {
     throw input_error({path}, "/@format_version", std::to_string(*version),
                       fmt::format("this pore2field reads versions 1 to {}", format_version));
   return *format;
+}
+
+DatasetInfo require_dataset(hid_t file, const std::string& path, const std::string& name,
+                            H5T_class_t cls) {
+  if (object_kind(file, name) != ObjectKind::dataset)
+    throw input_error({path}, "", name, "missing dataset");
+  DatasetInfo info = dataset_info(file, name);
+  if (info.type_class != cls)
+    throw input_error({path}, name, class_name(info.type_class) + " data",
+                      fmt::format("must be {} {} dataset", cls == H5T_INTEGER ? "an" : "a",
+                                  class_name(cls)));
+  return info;
+}
+
+void require_shape(const std::string& path, const std::string& name, const DatasetInfo& info,
+                   const Shape& expected, std::string_view reason) {
+  if (info.shape != expected)
+    throw input_error({path}, name, "shape " + shape_str(info.shape),
+                      fmt::format("must have shape {}{}", shape_str(expected), reason));
 }
 
 }  // namespace p2f::io::detail

@@ -6,6 +6,7 @@
 /// `date`, `host`; scalar string dataset `resolved_config` (a dataset, not an attribute, so
 /// that a long configuration does not hit HDF5's 64 KiB attribute limit).
 
+#include "io/detail/hdf5_data.hpp"
 #include "io/detail/hdf5_handles.hpp"
 #include "io/metadata.hpp"
 
@@ -35,6 +36,16 @@ Handle open_user_file(const std::string& path);
 /// The root `format` attribute. InputError naming the file when it is missing, does not start
 /// with "pore2field-", or `format_version` is missing or newer than this reader.
 std::string pore2field_format(hid_t file, const std::string& path);
+
+/// The dataset `name` of a user file (`path`, for messages), of type class `cls` (H5T_FLOAT,
+/// H5T_INTEGER, H5T_STRING). InputError "path: 'name' (missing dataset)" or "path: name =
+/// integer data (must be a floating-point dataset)" otherwise.
+DatasetInfo require_dataset(hid_t file, const std::string& path, const std::string& name,
+                            H5T_class_t cls);
+/// InputError "path: name = shape (2) (must have shape (3)`reason`)" unless `info` has shape
+/// `expected`.
+void require_shape(const std::string& path, const std::string& name, const DatasetInfo& info,
+                   const Shape& expected, std::string_view reason);
 
 /// Calls `f()`; an Hdf5Error escaping from it becomes an InputError "path: message" (a user
 /// file that HDF5 cannot read is bad input).

@@ -221,6 +221,10 @@ std::optional<std::int64_t> int_attribute(hid_t obj, const std::string& name) {
   return value;
 }
 
+bool is_link_name(std::string_view name) {
+  return !name.empty() && name != "." && name.find('/') == std::string_view::npos;
+}
+
 std::vector<Child> children(hid_t group) {
   H5G_info_t info{};
   check(H5Gget_info(group, &info), "H5Gget_info");

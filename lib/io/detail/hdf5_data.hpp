@@ -61,6 +61,9 @@ std::optional<std::string> string_attribute(hid_t obj, const std::string& name);
 std::optional<double> double_attribute(hid_t obj, const std::string& name);
 std::optional<std::int64_t> int_attribute(hid_t obj, const std::string& name);
 
+/// True when `name` can name one link inside a group: non-empty, not ".", without '/'.
+bool is_link_name(std::string_view name);
+
 /// A link inside a group.
 struct Child {
   std::string name;  ///< Link name.
