@@ -1,6 +1,7 @@
 p2f_add_module(io
   SOURCES
     atomic_file.cpp
+    checkpoint_file.cpp
     describe_file.cpp
     metadata.cpp
     output_params.cpp
@@ -12,5 +13,5 @@ p2f_add_module(io
     detail/hdf5_handles.cpp
     detail/packing_arrays.cpp
     detail/xdmf.cpp
-  DEPS p2f::core p2f::particles
+  DEPS p2f::core p2f::particles p2f::dem
   PRIVATE_DEPS hdf5::hdf5)

@@ -1,6 +1,7 @@
 // describe_file() and hdf5_version(): what `pore2field info` prints about a file.
 #include "io/results_file.hpp"
 
+#include "io/checkpoint_file.hpp"
 #include "io/detail/file_format.hpp"
 #include "io/detail/hdf5_data.hpp"
 #include "io/detail/xdmf.hpp"
@@ -73,6 +74,27 @@ void describe_results(Out out, hid_t file) {
   fmt::format_to(out, "\n");
 }
 
+void describe_checkpoint(Out out, const std::string& path) {
+  const CheckpointData data = read_checkpoint(path);
+  const dem::EngineSnapshot& s = data.snapshot;
+  const auto touching = [](const std::vector<Real>& overlap) {
+    return std::count_if(overlap.begin(), overlap.end(), [](Real d) { return d > 0.0; });
+  };
+  fmt::format_to(out, "spheres:    {}\n", s.spheres.n());
+  fmt::format_to(out, "step:       {} (time {:.6g} s, time step {:.6g} s)\n", s.step_count, s.time,
+                 s.time_step);
+  fmt::format_to(out, "box:        {} .. {} m\n", vec_str(s.walls.box.lo), vec_str(s.walls.box.hi));
+  fmt::format_to(out, "contacts:   {} of {} sphere-sphere slots, {} of {} sphere-wall slots touching\n",
+                 touching(s.pairs.overlap), s.pairs.size(), touching(s.wall_contacts.overlap),
+                 s.wall_contacts.size());
+  std::vector<std::string> names;
+  for (const auto& item : data.extras.reals) names.push_back("reals/" + item.first);
+  for (const auto& item : data.extras.integers) names.push_back("integers/" + item.first);
+  for (const auto& item : data.extras.strings) names.push_back("strings/" + item.first);
+  fmt::format_to(out, "extras:     {}\n",
+                 names.empty() ? std::string("(none)") : fmt::format("{}", fmt::join(names, ", ")));
+}
+
 /// Lists the tree under `group` (at `path`), showing at most the first and last frame.
 void describe_tree(Out out, hid_t file, const std::string& path, int depth) {
   Handle g = detail::open_group(file, path.empty() ? "/" : path);
@@ -117,6 +139,7 @@ std::string describe_file(const std::string& path) {
     describe_provenance(out, meta);
     if (format == detail::packing_format) describe_packing(out, path);
     if (format == detail::results_format) describe_results(out, file.get());
+    if (format == detail::checkpoint_format) describe_checkpoint(out, path);
     fmt::format_to(out, "contents:\n");
     describe_tree(out, file.get(), "", 1);
     return text;

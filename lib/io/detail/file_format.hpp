@@ -21,6 +21,8 @@ namespace p2f::io::detail {
 inline constexpr std::string_view packing_format = "pore2field-packing";
 /// Root `format` attribute of a results file.
 inline constexpr std::string_view results_format = "pore2field-results";
+/// Root `format` attribute of a checkpoint file.
+inline constexpr std::string_view checkpoint_format = "pore2field-checkpoint";
 /// Root `format_version` attribute written by this version (readers accept <= this).
 inline constexpr std::int64_t format_version = 1;
 
