@@ -107,6 +107,7 @@ DemEngine DemEngine::restore(EngineSnapshot snapshot) {
   e.step_count_ = snapshot.step_count;
   e.n_rebuilds_ = snapshot.n_rebuilds;
   e.warned_time_step_ = snapshot.warned_time_step;
+  e.drag_rate_ = snapshot.drag_rate;
   return e;
 }
 
@@ -127,6 +128,7 @@ EngineSnapshot DemEngine::snapshot() const {
   s.step_count = step_count_;
   s.n_rebuilds = n_rebuilds_;
   s.warned_time_step = warned_time_step_;
+  s.drag_rate = drag_rate_;
   return s;
 }
 

@@ -249,6 +249,7 @@ void compare_state(Differ& d, const EngineSnapshot& a, const EngineSnapshot& b) 
   d.check("walls.force", a.walls.force, b.walls.force);
   d.check("walls.stiffness", a.walls.stiffness, b.walls.stiffness);
   d.check("walls.displacement", a.walls.displacement, b.walls.displacement);
+  d.check("walls.external_force", a.walls.external_force, b.walls.external_force);
   d.check("broad_phase.n_levels", a.broad_phase.n_levels, b.broad_phase.n_levels);
   d.check("broad_phase.n_cells", a.broad_phase.n_cells, b.broad_phase.n_cells);
   d.check("broad_phase.n_candidates", a.broad_phase.n_candidates, b.broad_phase.n_candidates);
@@ -269,6 +270,7 @@ void compare_state(Differ& d, const EngineSnapshot& a, const EngineSnapshot& b) 
   d.check("step_count", a.step_count, b.step_count);
   d.check("n_rebuilds", a.n_rebuilds, b.n_rebuilds);
   d.check("warned_time_step", a.warned_time_step, b.warned_time_step);
+  d.check("drag_rate", a.drag_rate, b.drag_rate);
 }
 
 }  // namespace

@@ -67,6 +67,7 @@ struct EngineSnapshot {
   std::int64_t step_count = 0;        ///< Steps done.
   std::int64_t n_rebuilds = 0;        ///< Neighbour-list rebuilds done.
   bool warned_time_step = false;      ///< The "time step above critical" warning was given.
+  Real drag_rate = 0.0;               ///< Declared drag rate of the external forces [1/s].
 
   /// Throws InputError naming the first broken rule (e.g. "pairs.second[12] = 3 (must be >
   /// pairs.first[12] = 5 and < 400 spheres)"): parameters, material and wall controls valid;

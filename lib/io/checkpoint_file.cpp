@@ -155,6 +155,7 @@ void write_state(hid_t file, const dem::EngineSnapshot& s) {
     g.reals("force", s.walls.force, "N");
     g.reals("stiffness", s.walls.stiffness, "N/m");
     g.reals("displacement", s.walls.displacement, "m");
+    g.reals("external_force", s.walls.external_force, "N");
   }
   {
     GroupWriter g(file, "/broad_phase");
@@ -189,6 +190,7 @@ void write_state(hid_t file, const dem::EngineSnapshot& s) {
   g.integer("step_count", s.step_count);
   g.integer("n_rebuilds", s.n_rebuilds);
   g.integer("warned_time_step", s.warned_time_step ? 1 : 0);
+  g.real("drag_rate", s.drag_rate, "1/s");
 }
 
 /// RunError when an extras name cannot be an HDF5 link name or a string holds a NUL.
@@ -413,6 +415,7 @@ void read_state(hid_t file, const std::string& path, std::size_t n, dem::EngineS
     s.walls.force = r.per_wall("force");
     s.walls.stiffness = r.per_wall("stiffness");
     s.walls.displacement = r.per_wall("displacement");
+    s.walls.external_force = r.per_wall("external_force");
   }
   {
     const GroupReader r(file, path, "/broad_phase");
@@ -448,6 +451,7 @@ void read_state(hid_t file, const std::string& path, std::size_t n, dem::EngineS
   s.step_count = r.integer("step_count", 0, max_int64);
   s.n_rebuilds = r.integer("n_rebuilds", 0, max_int64);
   s.warned_time_step = r.integer("warned_time_step", 0, 1) == 1;
+  s.drag_rate = r.real("drag_rate");
 }
 
 CheckpointExtras read_extras(hid_t file, const std::string& path) {
