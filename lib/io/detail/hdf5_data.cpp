@@ -14,17 +14,23 @@ namespace {
 /// Reads into a buffer with the given memory type (H5Aread or H5Dread behind it).
 using ReadFn = std::function<herr_t(hid_t mem_type, void* buffer)>;
 
-Handle string_type(std::size_t size) {
+Handle string_type(std::size_t size, H5T_cset_t cset = H5T_CSET_UTF8) {
   Handle type = own(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy(H5T_C_S1)");
   check(H5Tset_size(type.get(), size), "H5Tset_size");
-  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "H5Tset_cset");
+  check(H5Tset_cset(type.get(), cset), "H5Tset_cset");
   return type;
 }
 
-/// Reads one string value whose file type is `file_type` (variable or fixed length).
+/// Reads one string value whose file type is `file_type` (variable or fixed length). The memory
+/// type takes the file's character set: the bytes are the same, and HDF5 1.10 finds no
+/// conversion between variable-length strings of different sets unless an earlier read in the
+/// process happened to cache one (so an ASCII attribute could fail or not depending on what
+/// was read before).
 std::string read_string_value(hid_t file_type, const ReadFn& read, std::string_view what) {
+  const H5T_cset_t cset = H5Tget_cset(file_type);
+  if (cset < 0) check(-1, what);
   if (H5Tis_variable_str(file_type) > 0) {
-    Handle mem = string_type(H5T_VARIABLE);
+    Handle mem = string_type(H5T_VARIABLE, cset);
     char* text = nullptr;
     check(read(mem.get(), static_cast<void*>(&text)), what);
     std::string value = text ? text : "";
@@ -33,7 +39,7 @@ std::string read_string_value(hid_t file_type, const ReadFn& read, std::string_v
   }
   const std::size_t size = H5Tget_size(file_type);
   if (size == 0) check(-1, what);
-  Handle mem = string_type(size);
+  Handle mem = string_type(size, cset);
   check(H5Tset_strpad(mem.get(), H5T_STR_NULLPAD), "H5Tset_strpad");
   std::string buffer(size, '\0');
   check(read(mem.get(), buffer.data()), what);

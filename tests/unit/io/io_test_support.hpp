@@ -109,12 +109,17 @@ class H5File {
     }
     return true;
   }
-  /// A scalar string attribute of the object at `object` (variable-length strings).
+  /// A scalar string attribute of the object at `object` (variable-length strings). Read in the
+  /// attribute's own character set (HDF5 1.10 converts between sets only once a conversion
+  /// happens to be cached, so the result would depend on earlier reads).
   std::optional<std::string> string_attribute(const std::string& object, const std::string& name) const {
     if (H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0) return std::nullopt;
     const hid_t attr = H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t file_type = H5Aget_type(attr);
     const hid_t type = H5Tcopy(H5T_C_S1);
     H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_cset(type, H5Tget_cset(file_type));
+    H5Tclose(file_type);
     char* text = nullptr;
     std::optional<std::string> value;
     if (H5Aread(attr, type, &text) >= 0 && text) value = std::string(text);
