@@ -19,7 +19,7 @@
 ///                   target_stress (6) [Pa], servo_gain (6) [1], max_velocity (6) [m/s],
 ///                   friction_angle () [rad]; walls in the order x_min, x_max, ..., z_max
 ///   /walls          box_lo (3) [m], box_hi (3) [m], velocity (6) [m/s], force (6) [N],
-///                   stiffness (6) [N/m], displacement (6) [m]
+///                   stiffness (6) [N/m], displacement (6) [m], external_force (6) [N]
 ///   /pairs          first (M), second (M) int64, shear (M,3) [N], normal (M,3) [1],
 ///                   overlap (M) [m], stiffness (M) [N/m], force (M,3) [N], moment (M,3) [N],
 ///                   first_start (N+1), second_start (N+1), by_second (M) int64
@@ -32,7 +32,7 @@
 ///                   margin () [m], min_radius () [m], needs_rebuild () int64 (0 or 1)
 ///   /energy         initial, initial_potential, work_in, step_kinetic, step_potential () [J]
 ///   /state          time_step () [s], time () [s], step_count (), n_rebuilds (),
-///                   warned_time_step () int64 (0 or 1)
+///                   warned_time_step () int64 (0 or 1), drag_rate () [1/s]
 ///   /extras/reals/<name>     (k) float64, units "unspecified"
 ///   /extras/integers/<name>  (k) int64, units "unspecified"
 ///   /extras/strings/<name>   () string, units "unspecified"
