@@ -17,22 +17,10 @@ int run_scenario(const RunOptions& o, const Context& ctx) {
   add_log_file((std::filesystem::path(sc.output.directory) / (sc.output.name + ".log")).string());
   spdlog::info("pore2field run {}", o.scenario);
 
-  sim::RunInputs in;
-  in.psd = sc.psd;
-  in.cloud = sc.cloud;
-  in.material = sc.material;
-  in.dem = sc.dem;
-  in.pack = sc.pack;
-  in.flow = sc.flow;
-  in.permeameter = sc.permeameter;
-  in.coupling = sc.coupling;
-  in.linear_solver = sc.linear_solver;
-  in.output = sc.output;
-  in.stages = sc.stages;
-  in.metadata.provenance = Provenance::current(ctx.argc, ctx.argv);
-  in.metadata.resolved_config = sc.resolved_yaml;
-
-  const std::vector<sim::StageReport> reports = sim::run_stages(in, ctx.verbosity.progress_style());
+  io::FileMetadata meta;
+  meta.provenance = Provenance::current(ctx.argc, ctx.argv);
+  meta.resolved_config = sc.resolved_yaml;
+  const std::vector<sim::StageReport> reports = sim::run_stages(sc, meta, ctx.verbosity.progress_style());
   fmt::print("pore2field run {}\n", o.scenario);
   int failed = 0;
   for (const sim::StageReport& r : reports) {

@@ -25,20 +25,10 @@
 
 namespace p2f::config {
 
-/// A scenario with every default filled in.
-struct Scenario {
-  particles::PsdParams psd;
-  particles::LooseCloudParams cloud;
-  particles::Material material;
-  dem::DemParams dem;
-  packing::PackParams pack;
-  pfv::FlowParams flow;
-  pfv::PermeameterParams permeameter;
-  sim::CouplingParams coupling;
-  linalg::SolverParams linear_solver;
-  std::vector<sim::StageParams> stages;  ///< In file order; empty: one pack stage.
-  io::OutputParams output;
-
+/// A scenario with every default filled in: the run's settings (sim::RunSettings: psd, cloud,
+/// material, dem, pack, flow, permeameter, coupling, linear_solver, stages, output) and where
+/// they came from.
+struct Scenario : sim::RunSettings {
   std::string source;         ///< File the scenario came from ("<string>" when parsed from text).
   std::string resolved_yaml;  ///< YAML of the whole resolved scenario (every key, SI values).
 };

@@ -216,23 +216,23 @@ PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::Partic
     const Vec3& pb = g.power_centre[static_cast<std::size_t>(th.cell_b)];
     const CellIndex a = th.cell_a, b = th.cell_b;
     ThroatShares* share = shares ? &(*shares)[t] : nullptr;
-    if ((pa - pb).norm() <= merge_length) {
+    const bool merged = (pa - pb).norm() <= merge_length;
+    if (merged) {
       th = Throat{};
       th.merged = true;
-      if (share) {  // no force (one pore), but its area closes the cells for the wall loads
-        const detail::FacetPolygon f = detail::facet_polygon(facet, sp, mesh.box);
-        for (int m = 1; m + 1 < f.n_points; ++m)
-          share->area_vector += geometry::triangle_area_vector(f.points[0], f.points[static_cast<std::size_t>(m)],
-                                                               f.points[static_cast<std::size_t>(m) + 1]);
-      }
     } else {
       th = detail::compute_throat(facet, pa, pb, sp, mesh.box, params, share);
     }
     th.cell_a = a;
     th.cell_b = b;
-    if (share) {  // orient the area from cell_a to cell_b: away from cell_a's opposite vertex
-      const VertexRef opposite = mesh.cell_vertices[k][static_cast<std::size_t>(slot)];
+    if (share) {
       const detail::FacetPolygon f = detail::facet_polygon(facet, sp, mesh.box);
+      if (merged)  // no force (one pore), but its area closes the cells for the wall loads
+        for (int m = 1; m + 1 < f.n_points; ++m)
+          share->area_vector += geometry::triangle_area_vector(f.points[0], f.points[static_cast<std::size_t>(m)],
+                                                               f.points[static_cast<std::size_t>(m) + 1]);
+      // Orient the area from cell_a to cell_b: away from cell_a's opposite vertex.
+      const VertexRef opposite = mesh.cell_vertices[k][static_cast<std::size_t>(slot)];
       const Vec3 base = f.n_points > 0 ? f.points[0] : Vec3::Zero();
       const Vec3 inside = is_wall(opposite) ? project_onto_wall(base, wall_of(opposite), mesh.box)
                                             : sp.position[static_cast<std::size_t>(opposite)];

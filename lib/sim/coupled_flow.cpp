@@ -34,6 +34,7 @@ struct CoupledFlow::Mesh {
   pfv::VolumeRateOperator volumes;
   std::unique_ptr<pfv::PoreFlow> flow;
   std::int64_t step = 0;  // engine step of the mesh
+  Real min_radius = 0.0;  // smallest radius at the mesh (the remesh displacement's unit)
 };
 
 CoupledFlow::CoupledFlow(const pfv::FlowParams& flow, const CouplingParams& coupling,
@@ -61,9 +62,7 @@ bool CoupledFlow::remesh_due(const dem::DemEngine& engine) const {
   if (coupling_.remesh_interval > 0 && engine.step_count() - mesh_->step >= coupling_.remesh_interval) return true;
   const particles::ParticleSet& now = engine.particles();
   const particles::ParticleSet& then = mesh_->packing.spheres;
-  Real rmin = std::numeric_limits<Real>::infinity();
-  for (Real r : now.radius) rmin = std::min(rmin, r);
-  const Real limit2 = std::pow(coupling_.remesh_displacement * rmin, 2);
+  const Real limit2 = std::pow(coupling_.remesh_displacement * mesh_->min_radius, 2);
   for (std::size_t i = 0; i < now.n(); ++i)
     if ((now.position[i] - then.position[i]).squaredNorm() > limit2) return true;
   const Box& b = engine.walls().box;
@@ -77,6 +76,8 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
   next->packing.box = engine.walls().box;
   next->packing.spheres = engine.particles();
   next->step = engine.step_count();
+  const std::vector<Real>& radius = next->packing.spheres.radius;
+  next->min_radius = radius.empty() ? 0.0 : *std::min_element(radius.begin(), radius.end());
   next->mesh = triangulation::triangulate(next->packing);
   std::vector<pfv::ThroatShares> shares;
   next->geometry = pfv::compute_pore_geometry(next->mesh, next->packing.spheres, flow_, &shares);

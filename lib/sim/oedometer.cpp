@@ -40,9 +40,8 @@ ConsolidationRecord consolidate(dem::DemEngine& engine, CoupledFlow& flow, const
   if (!(params.duration > 0) || params.record_interval < 1 || params.n_layers < 1)
     throw RunError("consolidate: duration > 0, record_interval >= 1 and n_layers >= 1 are required");
   const Box start_box = engine.walls().box;
-  const Real z0 = start_box.lo.z();
   r.height = start_box.size().z();
-  for (int l = 0; l < params.n_layers; ++l) r.layer_height.push_back(z0 + (l + 0.5) * r.height / params.n_layers);
+  for (int l = 0; l < params.n_layers; ++l) r.layer_height.push_back((l + 0.5) * r.height / params.n_layers);
   const Real t0 = engine.time();
   auto record = [&] {
     r.time.push_back(engine.time() - t0);
@@ -73,6 +72,20 @@ ConsolidationRecord consolidate(dem::DemEngine& engine, CoupledFlow& flow, const
   record();
   r.worst_mass_balance = flow.worst_mass_balance();
   return r;
+}
+
+TerzaghiErrors compare_with_terzaghi(const ConsolidationRecord& r, const Terzaghi& terzaghi, Real final_settlement,
+                                     Real min_time_factor) {
+  TerzaghiErrors e;
+  for (std::size_t i = 0; i < r.time.size(); ++i) {
+    const Real U = terzaghi.degree(r.time[i]);
+    e.settlement = std::max(e.settlement, std::abs(r.settlement[i] - U * final_settlement) / final_settlement);
+    if (terzaghi.time_factor(r.time[i]) < min_time_factor) continue;
+    for (std::size_t l = 0; l < r.layer_height.size(); ++l)
+      e.pressure = std::max(e.pressure,
+                            std::abs(r.layer_pressure[i][l] - terzaghi.pressure(r.layer_height[l], r.time[i])) / terzaghi.load);
+  }
+  return e;
 }
 
 }  // namespace p2f::sim

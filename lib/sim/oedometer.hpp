@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "dem/engine.hpp"
 #include "sim/coupled_flow.hpp"
+#include "sim/terzaghi.hpp"
 
 #include <vector>
 
@@ -36,7 +37,7 @@ struct ConsolidationRecord {
   std::vector<Real> settlement;        ///< Downward displacement of the top wall [m].
   std::vector<Real> top_stress;        ///< Normal stress on the top wall [Pa].
   std::vector<Real> bottom_stress;     ///< Normal stress on the bottom wall (grains + fluid) [Pa].
-  std::vector<Real> layer_height;      ///< Centre of each layer above the bottom [m].
+  std::vector<Real> layer_height;      ///< Centre of each layer above the bottom at the start [m].
   /// Per record, the mean excess pore pressure of each layer (cells by power centre, weighted
   /// by volume) [Pa].
   std::vector<std::vector<Real>> layer_pressure;
@@ -47,5 +48,19 @@ struct ConsolidationRecord {
 /// Runs the coupled engine for `params.duration` from its current state (the caller has set
 /// the load on the top wall and the flow conditions), recording every record_interval steps.
 ConsolidationRecord consolidate(dem::DemEngine& engine, CoupledFlow& flow, const ConsolidationParams& params);
+
+/// Largest differences of a record from Terzaghi's solution.
+struct TerzaghiErrors {
+  /// max over records of |settlement - U(t) final_settlement| / final_settlement [-].
+  Real settlement = 0.0;
+  /// max over records with T >= min_time_factor and layers of |u_layer - u(z, t)| / load [-].
+  Real pressure = 0.0;
+};
+
+/// Compares `r` with `terzaghi`, `final_settlement` [m] being the settlement U -> 1 stands for
+/// (the dry load step's). Pressures before T = min_time_factor are left out: the servo wall is
+/// still applying the load.
+TerzaghiErrors compare_with_terzaghi(const ConsolidationRecord& r, const Terzaghi& terzaghi, Real final_settlement,
+                                     Real min_time_factor = 0.02);
 
 }  // namespace p2f::sim

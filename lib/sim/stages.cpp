@@ -41,7 +41,7 @@ struct State {
   }
 };
 
-dem::DemEngine& engine_for(State& s, const RunInputs& in, const StageParams& st) {
+dem::DemEngine& engine_for(State& s, const RunSettings& in, const StageParams& st) {
   if (!s.engine) s.engine.emplace(s.packing.spheres, s.packing.box, in.material, in.dem, st.walls);
   else s.engine->wall_params() = st.walls;
   return *s.engine;
@@ -79,7 +79,7 @@ void write_csv(const std::string& path, const std::vector<std::string>& columns,
   io::write_text_file_atomically(path, s.str());
 }
 
-StageReport run_consolidation(State& s, const RunInputs& in, const StageParams& st, io::ResultsWriter& out) {
+StageReport run_consolidation(State& s, const RunSettings& in, const StageParams& st, io::ResultsWriter& out) {
   StageReport rep{st.name, {}, {}};
   dem::DemEngine& e = engine_for(s, in, st);
   dem::WallControl& top = e.wall_params().faces[z_max];
@@ -131,24 +131,16 @@ StageReport run_consolidation(State& s, const RunInputs& in, const StageParams& 
     for (int l = 0; l < st.layers; ++l) cols.push_back(fmt::format("terzaghi_layer{}", l));
   }
   std::vector<std::vector<Real>> rows;
-  Real settlement_error = 0, pressure_error = 0;
-  const Real z0 = r.layer_height.empty() ? 0.0 : r.layer_height[0] - 0.5 * height / st.layers;
   for (std::size_t i = 0; i < r.time.size(); ++i) {
     std::vector<Real> row{r.time[i], r.settlement[i], r.top_stress[i], r.bottom_stress[i]};
     for (Real p : r.layer_pressure[i]) row.push_back(p);
     if (st.reference) {
-      const Real U = tz.degree(r.time[i]);
-      row.push_back(U * dry_settlement);
-      settlement_error = std::max(settlement_error, std::abs(r.settlement[i] - U * dry_settlement) / dry_settlement);
-      for (std::size_t l = 0; l < r.layer_height.size(); ++l) {
-        const Real u = tz.pressure(r.layer_height[l] - z0, r.time[i]);
-        row.push_back(u);
-        if (tz.time_factor(r.time[i]) >= 0.02)
-          pressure_error = std::max(pressure_error, std::abs(r.layer_pressure[i][l] - u) / st.load);
-      }
+      row.push_back(tz.degree(r.time[i]) * dry_settlement);
+      for (Real z : r.layer_height) row.push_back(tz.pressure(z, r.time[i]));
     }
     rows.push_back(std::move(row));
   }
+  const TerzaghiErrors errors = st.reference ? compare_with_terzaghi(r, tz, dry_settlement) : TerzaghiErrors{};
   const std::string csv = output_path(in.output, "_" + st.name + ".csv");
   write_csv(csv, cols, rows);
   const CouplingTimes& t = flow.times();
@@ -162,14 +154,14 @@ StageReport run_consolidation(State& s, const RunInputs& in, const StageParams& 
     text += fmt::format("  {:<24} c_v = {:.4g} m^2/s, T_end = {:.3g}; largest error: settlement {:.1f} %, pore "
                         "pressure {:.1f} % of the load (T >= 0.02)\n",
                         "Terzaghi", tz.consolidation_coefficient, tz.time_factor(r.time.back()),
-                        100 * settlement_error, 100 * pressure_error);
+                        100 * errors.settlement, 100 * errors.pressure);
   text += fmt::format("  {:<24} {}\n", "time series", csv);
   rep.text = text;
   rep.status = r.status;
   return rep;
 }
 
-StageReport run_flow(State& s, const RunInputs& in, const StageParams& st, io::ResultsWriter& out) {
+StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io::ResultsWriter& out) {
   dem::DemEngine& e = engine_for(s, in, st);
   CoupledFlow flow(in.flow, in.coupling, in.linear_solver);
   flow.set_conditions(st.pressure);
@@ -213,7 +205,7 @@ StageReport run_flow(State& s, const RunInputs& in, const StageParams& st, io::R
 
 }  // namespace
 
-std::vector<StageReport> run_stages(const RunInputs& in, ProgressStyle style) {
+std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadata& metadata, ProgressStyle style) {
   std::vector<StageParams> stages = in.stages;
   if (stages.empty()) {
     StageParams p;
@@ -221,7 +213,7 @@ std::vector<StageReport> run_stages(const RunInputs& in, ProgressStyle style) {
     p.kind = StageKind::pack;
     stages.push_back(p);
   }
-  io::ResultsWriter out(output_path(in.output, ".h5"), in.metadata);
+  io::ResultsWriter out(output_path(in.output, ".h5"), metadata);
   State s;
   std::vector<StageReport> reports;
   for (std::size_t i = 0; i < stages.size(); ++i) {
@@ -244,15 +236,14 @@ std::vector<StageReport> run_stages(const RunInputs& in, ProgressStyle style) {
         }
         s.packing = packed.packing;
         s.engine.reset();
-        s.packing_changed = true;
         out.write_frame(packed.final_measures.time, packed.steps, s.packing.spheres);
-        io::write_packing(output_path(in.output, "_packing.h5"), s.packing, in.metadata, packed.history);
+        io::write_packing(output_path(in.output, "_packing.h5"), s.packing, metadata, packed.history);
         if (in.output.write_text) io::write_packing_text(output_path(in.output, "_packing.txt"), s.packing);
         rep.text = fmt::format("  {:<24} {} spheres, porosity {:.4f} (target {:.4f}), {} steps, {:.1f} s\n",
                                "packed", s.packing.spheres.n(), particles::porosity(s.packing), in.pack.target_porosity,
                                packed.steps, packed.wall_seconds);
         rep.status = packed.status;
-        s.packing_changed = false;  // just written
+        s.packing_changed = false;  // just written with its history
         break;
       }
       case StageKind::load: {
@@ -298,7 +289,7 @@ std::vector<StageReport> run_stages(const RunInputs& in, ProgressStyle style) {
     if (!rep.status.ok()) break;
   }
   if (s.packing_changed && s.engine)
-    io::write_packing(output_path(in.output, "_packing.h5"), s.current(), in.metadata, {});
+    io::write_packing(output_path(in.output, "_packing.h5"), s.current(), metadata, {});
   out.finish();
   return reports;
 }

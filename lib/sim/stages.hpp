@@ -66,8 +66,8 @@ struct StageParams {
   std::int64_t max_steps = 500000;
 };
 
-/// Everything a run needs.
-struct RunInputs {
+/// Everything a run is set up with (config::Scenario is this plus where it came from).
+struct RunSettings {
   particles::PsdParams psd;
   particles::LooseCloudParams cloud;
   particles::Material material;
@@ -79,7 +79,6 @@ struct RunInputs {
   linalg::SolverParams linear_solver;
   io::OutputParams output;
   std::vector<StageParams> stages;  ///< Empty: one `pack` stage.
-  io::FileMetadata metadata;
 };
 
 /// What a stage reports (one block of the run's summary).
@@ -93,6 +92,8 @@ struct StageReport {
 /// (and per output_interval in coupled stages), `<name>_packing.h5` after the last stage that
 /// changed the packing, and `<name>_<stage>.csv` time series for coupled stages. Stops at the
 /// first stage that fails (the results written so far are kept) and returns the reports.
-std::vector<StageReport> run_stages(const RunInputs& inputs, ProgressStyle progress);
+/// `metadata` (provenance, resolved configuration) goes into every file written.
+std::vector<StageReport> run_stages(const RunSettings& settings, const io::FileMetadata& metadata,
+                                    ProgressStyle progress);
 
 }  // namespace p2f::sim

@@ -88,15 +88,8 @@ TEST_CASE("consolidation: settlement and pore pressures follow Terzaghi within 1
   const sim::ConsolidationRecord r = sim::consolidate(wet, coupled, cp);
   REQUIRE(r.status.ok());
 
-  Real settlement_error = 0, pressure_error = 0;
-  for (std::size_t i = 0; i < r.time.size(); ++i) {
-    const Real U = terzaghi.degree(r.time[i]);
-    settlement_error = std::max(settlement_error, std::abs(r.settlement[i] - U * final_settlement) / final_settlement);
-    if (terzaghi.time_factor(r.time[i]) < 0.02) continue;  // the load is still being applied
-    for (std::size_t l = 0; l < r.layer_height.size(); ++l)
-      pressure_error = std::max(pressure_error,
-                                std::abs(r.layer_pressure[i][l] - terzaghi.pressure(r.layer_height[l] - preloaded.walls().box.lo.z(), r.time[i])) / ds);
-  }
+  const sim::TerzaghiErrors errors = sim::compare_with_terzaghi(r, terzaghi, final_settlement);
+  const Real settlement_error = errors.settlement, pressure_error = errors.pressure;
   std::cout << fmt::format("terzaghi: H {:.4g} m, M {:.4g} Pa, K {:.4g} m^2, c_v {:.4g} m^2/s, duration {:.4g} s, "
                            "{} coupled steps, dt {:.3g} s, drag rate {:.3g} 1/s, {} remeshes; settlement error "
                            "{:.3f}, pressure error {:.3f}, mass balance {:.2g}\n",
