@@ -17,7 +17,8 @@ struct Context {
 };
 
 struct RunOptions {
-  std::string scenario;  ///< YAML file.
+  std::string scenario;  ///< YAML file; with `restart` empty: the checkpoint's resolved configuration.
+  std::string restart;   ///< Checkpoint to continue from.
 };
 int run_scenario(const RunOptions& o, const Context& ctx);
 

@@ -29,7 +29,10 @@ int main(int argc, char** argv) {
 
   RunOptions run_o;
   auto* run = app.add_subcommand("run", "Run a scenario described in YAML");
-  existing_file(run->add_option("scenario", run_o.scenario, "Scenario file (YAML)")->required());
+  existing_file(run->add_option("scenario", run_o.scenario,
+                                "Scenario file (YAML); with --restart, default: the one stored in the checkpoint"));
+  existing_file(run->add_option("--restart", run_o.restart,
+                                "Continue from a checkpoint (<name>_checkpoint.h5); writes <name>_restart*"));
 
   PackOptions pack_o;
   auto* pk = app.add_subcommand("pack", "Generate a sphere packing from a PSD (YAML)");

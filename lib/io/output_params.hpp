@@ -1,6 +1,7 @@
 #pragma once
 /// \file Where and what a run writes (YAML section `output`).
 
+#include <cstdint>
 #include <string>
 
 namespace p2f::io {
@@ -14,6 +15,10 @@ struct OutputParams {
   std::string name = "result";
   /// Also write the packing as `x y z r` text (`<name>_packing.txt`).
   bool write_text = true;
+  /// Steps between checkpoints (`<name>_checkpoint.h5`, replaced each time) in the stages that
+  /// step the engine (settle, consolidation, flow) [-], >= 0; 0: none. `pore2field run
+  /// --restart <file>` continues from one bit for bit.
+  std::int64_t checkpoint_interval = 20000;
 
   /// Throws InputError (without location) naming the first rule broken, e.g.
   /// `output.name = a/b (must be a plain file stem without '/'; ...)`.

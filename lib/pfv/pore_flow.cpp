@@ -172,6 +172,14 @@ PoreFlow::~PoreFlow() = default;
 
 std::int64_t PoreFlow::n_pores() const { return static_cast<std::int64_t>(impl_->pore_walls.size()); }
 
+std::vector<Real> PoreFlow::warm_start() const {
+  return {impl_->pressure.data(), impl_->pressure.data() + impl_->pressure.size()};
+}
+
+void PoreFlow::set_warm_start(const std::vector<Real>& x) {
+  impl_->pressure = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
+}
+
 const std::vector<std::int32_t>& PoreFlow::pore_of_cell() const { return impl_->pore_of_cell; }
 
 FlowSolution PoreFlow::solve(const BoundaryConditions& bc) {

@@ -94,6 +94,11 @@ class PoreFlow {
   FlowSolution solve(const BoundaryConditions& bc, const TransientTerms& terms);
   /// Number of pores (unknowns of every system).
   std::int64_t n_pores() const;
+  /// The last solve's unknowns, the initial guess of an iterative backend's next solve (empty
+  /// before the first solve); set_warm_start() puts it back, so that a restarted run repeats
+  /// an iterative solve exactly.
+  std::vector<Real> warm_start() const;
+  void set_warm_start(const std::vector<Real>& x);
   /// Dense pore index of every cell (cells merged into one pore share it).
   const std::vector<std::int32_t>& pore_of_cell() const;
 

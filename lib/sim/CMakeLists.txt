@@ -1,3 +1,3 @@
 p2f_add_module(sim
-  SOURCES coupled_flow.cpp oedometer.cpp pore_frame.cpp stages.cpp terzaghi.cpp
+  SOURCES checkpoint_state.cpp coupled_flow.cpp oedometer.cpp pore_frame.cpp stages.cpp terzaghi.cpp
   DEPS p2f::packing p2f::dem p2f::pfv p2f::io)

@@ -70,12 +70,10 @@ bool CoupledFlow::remesh_due(const dem::DemEngine& engine) const {
   return ((b.lo - b0.lo).cwiseAbs().maxCoeff() > std::sqrt(limit2)) || ((b.hi - b0.hi).cwiseAbs().maxCoeff() > std::sqrt(limit2));
 }
 
-void CoupledFlow::remesh(dem::DemEngine& engine) {
-  Stopwatch clock;
+std::unique_ptr<CoupledFlow::Mesh> CoupledFlow::build_mesh(particles::Packing packing, std::int64_t step) const {
   auto next = std::make_unique<Mesh>();
-  next->packing.box = engine.walls().box;
-  next->packing.spheres = engine.particles();
-  next->step = engine.step_count();
+  next->packing = std::move(packing);
+  next->step = step;
   const std::vector<Real>& radius = next->packing.spheres.radius;
   next->min_radius = radius.empty() ? 0.0 : *std::min_element(radius.begin(), radius.end());
   next->mesh = triangulation::triangulate(next->packing);
@@ -86,6 +84,15 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
   next->forces = pfv::build_force_operator(next->mesh, next->geometry, shares, next->packing.spheres.n(), fp);
   next->volumes = pfv::build_volume_rates(next->mesh, next->packing.spheres);
   next->flow = std::make_unique<pfv::PoreFlow>(next->mesh, next->geometry, solver_);
+  return next;
+}
+
+void CoupledFlow::remesh(dem::DemEngine& engine) {
+  Stopwatch clock;
+  particles::Packing now;
+  now.box = engine.walls().box;
+  now.spheres = engine.particles();
+  std::unique_ptr<Mesh> next = build_mesh(std::move(now), engine.step_count());
   // A compressible fluid carries its pressures over: each new cell takes the mean of its
   // spheres' old pressures (a sphere's: the mean of its old cells').
   if (coupling_.bulk_modulus > 0 && mesh_ && !solution_.cell_pressure.empty()) {
@@ -130,6 +137,53 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
                 "(contacts alone {:.4g} s), {:.3f} s",
                 engine.step_count(), mesh_->mesh.n_cells(), mesh_->flow->n_pores(), drag_rate_, stable,
                 engine.critical_time_step(), clock.seconds());
+}
+
+CoupledFlowState CoupledFlow::state() const {
+  CoupledFlowState st;
+  st.has_mesh = mesh_ != nullptr;
+  if (mesh_) {
+    st.mesh_box = mesh_->packing.box;
+    st.mesh_position = mesh_->packing.spheres.position;
+    st.mesh_radius = mesh_->packing.spheres.radius;
+    st.mesh_step = mesh_->step;
+    st.warm_start = mesh_->flow->warm_start();
+  }
+  st.solution = solution_;
+  st.solution.solver = {};
+  st.solution.assemble_s = st.solution.flux_s = 0.0;
+  st.drag_rate = drag_rate_;
+  st.worst_mass_balance = worst_mass_balance_;
+  st.last_solve_step = last_solve_step_;
+  st.counts = times_;
+  st.counts.volume_rates = st.counts.solve = st.counts.forces = st.counts.remesh = 0.0;
+  return st;
+}
+
+void CoupledFlow::restore(const CoupledFlowState& st, const dem::DemEngine& engine) {
+  Stopwatch clock;
+  mesh_.reset();
+  if (st.has_mesh) {
+    const std::size_t n = engine.particles().n();
+    if (st.mesh_position.size() != n || st.mesh_radius.size() != n)
+      throw RunError(fmt::format("coupled flow: the stored mesh has {} spheres, the engine {}", st.mesh_position.size(), n));
+    particles::Packing then;
+    then.box = st.mesh_box;
+    then.spheres = engine.particles();
+    then.spheres.position = st.mesh_position;
+    then.spheres.radius = st.mesh_radius;
+    mesh_ = build_mesh(std::move(then), st.mesh_step);
+    if (st.solution.cell_pressure.size() != mesh_->mesh.n_cells())
+      throw RunError(fmt::format("coupled flow: the stored solution has {} cells, the rebuilt mesh {}",
+                                 st.solution.cell_pressure.size(), mesh_->mesh.n_cells()));
+    mesh_->flow->set_warm_start(st.warm_start);
+  }
+  solution_ = st.solution;
+  drag_rate_ = st.drag_rate;
+  worst_mass_balance_ = st.worst_mass_balance;
+  last_solve_step_ = st.last_solve_step;
+  times_ = st.counts;
+  times_.remesh = clock.seconds();
 }
 
 Real CoupledFlow::estimate_drag_rate(const dem::DemEngine& engine) {

@@ -16,6 +16,7 @@
 #include "core/timer.hpp"
 #include "dem/engine.hpp"
 #include "linalg/spd_solver.hpp"
+#include "particles/packing.hpp"
 #include "pfv/fluid_forces.hpp"
 #include "pfv/pore_flow.hpp"
 #include "pfv/volume_rates.hpp"
@@ -57,6 +58,24 @@ struct CouplingTimes {
   std::int64_t steps = 0, solves = 0, remeshes = 0, factorisations = 0;
 };
 
+/// What a checkpoint keeps of the coupling so that a restarted run continues bit for bit: the
+/// spheres and box the current mesh was built from (the mesh, its geometry, operators and
+/// factorisation are rebuilt from them exactly), the last solution (previous pressures of a
+/// compressible fluid, the face flows reported between solves), the drag rate and counters.
+struct CoupledFlowState {
+  bool has_mesh = false;
+  Box mesh_box;
+  std::vector<Vec3> mesh_position;   ///< Per sphere, in the engine's order [m].
+  std::vector<Real> mesh_radius;     ///< [m]
+  std::int64_t mesh_step = 0;
+  pfv::FlowSolution solution;        ///< Without solver report and timings.
+  std::vector<Real> warm_start;      ///< The pressure system's last unknowns (iterative solvers).
+  Real drag_rate = 0.0;
+  Real worst_mass_balance = 0.0;
+  std::int64_t last_solve_step = -1;
+  CouplingTimes counts;              ///< Counters carried on; the times restart from 0.
+};
+
 class CoupledFlow {
  public:
   CoupledFlow(const pfv::FlowParams& flow, const CouplingParams& coupling, const linalg::SolverParams& solver);
@@ -73,6 +92,15 @@ class CoupledFlow {
   /// Rebuilds the mesh, geometry, operators and pressure system for the engine's current state.
   void remesh(dem::DemEngine& engine);
 
+  /// The state a checkpoint stores.
+  CoupledFlowState state() const;
+  /// Continues from `state` with the engine restored from the same checkpoint: rebuilds the
+  /// mesh from the stored spheres (not from the engine's current positions) and takes the
+  /// solution and counters as they were. The engine's drag rate is not touched (it is in the
+  /// engine's snapshot). RunError when the state does not fit the engine (sphere count) or the
+  /// solution does not fit the rebuilt mesh.
+  void restore(const CoupledFlowState& state, const dem::DemEngine& engine);
+
   /// The last solve (pressures per cell of the current mesh).
   const pfv::FlowSolution& solution() const { return solution_; }
   const triangulation::PoreMesh& mesh() const;
@@ -85,6 +113,7 @@ class CoupledFlow {
 
  private:
   struct Mesh;
+  std::unique_ptr<Mesh> build_mesh(particles::Packing packing, std::int64_t step) const;
   bool remesh_due(const dem::DemEngine& engine) const;
   Real estimate_drag_rate(const dem::DemEngine& engine);
 

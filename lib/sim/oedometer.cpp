@@ -4,12 +4,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace p2f::sim {
 
-Status settle(dem::DemEngine& engine, const SettleParams& params, std::int64_t* steps) {
-  const std::int64_t start = engine.step_count();
+Status settle(dem::DemEngine& engine, const SettleParams& params, std::int64_t* steps, const StepHook& hook,
+              std::int64_t start_step) {
+  const std::int64_t start = start_step >= 0 ? start_step : engine.step_count();
+  const std::int64_t resumed = engine.step_count() - start;
   auto done = [&] {
     const dem::DemMeasures m = dem::measure(engine);
     if (!(m.unbalanced_force < params.max_unbalanced_force)) return false;
@@ -22,8 +25,12 @@ Status settle(dem::DemEngine& engine, const SettleParams& params, std::int64_t* 
     return true;
   };
   Status s;
+  std::int64_t previous = resumed;
   while (!done()) {
-    if (engine.step_count() - start >= params.max_steps) {
+    const std::int64_t n = engine.step_count() - start;
+    if (hook.interval > 0 && hook.call && n > resumed && n / hook.interval != previous / hook.interval) hook.call(n);
+    previous = n;
+    if (n >= params.max_steps) {
       s = Status::failure(StatusCode::not_converged,
                           fmt::format("settle: no equilibrium after {} steps", params.max_steps));
       break;
@@ -35,17 +42,25 @@ Status settle(dem::DemEngine& engine, const SettleParams& params, std::int64_t* 
   return s;
 }
 
-ConsolidationRecord consolidate(dem::DemEngine& engine, CoupledFlow& flow, const ConsolidationParams& params) {
-  ConsolidationRecord r;
+ConsolidationRecord start_consolidation(const dem::DemEngine& engine, const ConsolidationParams& params) {
   if (!(params.duration > 0) || params.record_interval < 1 || params.n_layers < 1)
     throw RunError("consolidate: duration > 0, record_interval >= 1 and n_layers >= 1 are required");
-  const Box start_box = engine.walls().box;
-  r.height = start_box.size().z();
+  ConsolidationRecord r;
+  r.height = engine.walls().box.size().z();
+  r.start_time = engine.time();
+  r.start_top = engine.walls().box.hi.z();
   for (int l = 0; l < params.n_layers; ++l) r.layer_height.push_back((l + 0.5) * r.height / params.n_layers);
-  const Real t0 = engine.time();
+  return r;
+}
+
+void continue_consolidation(dem::DemEngine& engine, CoupledFlow& flow, const ConsolidationParams& params,
+                            ConsolidationRecord& r, const StepHook& hook) {
+  if (r.layer_height.size() != static_cast<std::size_t>(params.n_layers))
+    throw RunError(fmt::format("consolidate: the record has {} layers, the parameters {}", r.layer_height.size(),
+                               params.n_layers));
   auto record = [&] {
-    r.time.push_back(engine.time() - t0);
-    r.settlement.push_back(start_box.hi.z() - engine.walls().box.hi.z());
+    r.time.push_back(engine.time() - r.start_time);
+    r.settlement.push_back(r.start_top - engine.walls().box.hi.z());
     r.top_stress.push_back(engine.walls().stress(z_max));
     r.bottom_stress.push_back(engine.walls().stress(z_min));
     std::vector<Real> sum(static_cast<std::size_t>(params.n_layers), 0.0), weight(sum.size(), 0.0);
@@ -60,17 +75,23 @@ ConsolidationRecord consolidate(dem::DemEngine& engine, CoupledFlow& flow, const
     for (std::size_t l = 0; l < sum.size(); ++l) sum[l] = weight[l] > 0 ? sum[l] / weight[l] : 0.0;
     r.layer_pressure.push_back(std::move(sum));
   };
-  std::int64_t n = 0;
-  while (engine.time() - t0 < params.duration) {
+  const std::int64_t resumed = r.steps;
+  while (engine.time() - r.start_time < params.duration) {
+    if (hook.due(r.steps, resumed)) hook.call(r.steps);
     flow.before_step(engine);
-    if (n % params.record_interval == 0) record();
+    if (r.steps % params.record_interval == 0) record();
     r.status = engine.step();
-    ++n;
+    ++r.steps;
     if (!r.status.ok()) break;
   }
   flow.before_step(engine);
   record();
   r.worst_mass_balance = flow.worst_mass_balance();
+}
+
+ConsolidationRecord consolidate(dem::DemEngine& engine, CoupledFlow& flow, const ConsolidationParams& params) {
+  ConsolidationRecord r = start_consolidation(engine, params);
+  continue_consolidation(engine, flow, params, r);
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include "sim/coupled_flow.hpp"
 #include "sim/terzaghi.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace p2f::sim {
@@ -20,9 +21,23 @@ struct SettleParams {
   std::int64_t check_interval = 200;
 };
 
+/// What the stepping loops call at the top of a step, before its coupled update, when the
+/// loop's step count has reached a multiple of `interval`: the point where the engine, the
+/// coupling and the loop's record hold everything a restart needs (a checkpoint).
+struct StepHook {
+  std::int64_t interval = 0;  ///< Steps; 0: never.
+  std::function<void(std::int64_t steps)> call;
+  bool due(std::int64_t steps, std::int64_t resumed_at) const {
+    return interval > 0 && call && steps > resumed_at && steps % interval == 0;
+  }
+};
+
 /// Steps the engine until the unbalanced force and the servo walls satisfy `params`. Returns
-/// ok, not_converged (max_steps reached) or the engine's unstable status.
-Status settle(dem::DemEngine& engine, const SettleParams& params, std::int64_t* steps = nullptr);
+/// ok, not_converged (max_steps reached) or the engine's unstable status. `start_step`: the
+/// engine step the settling began at (a restarted one), -1: now. The hook fires between
+/// check intervals once its interval is crossed.
+Status settle(dem::DemEngine& engine, const SettleParams& params, std::int64_t* steps = nullptr,
+              const StepHook& hook = {}, std::int64_t start_step = -1);
 
 /// A recorded consolidation.
 struct ConsolidationParams {
@@ -33,6 +48,9 @@ struct ConsolidationParams {
 
 struct ConsolidationRecord {
   Real height = 0.0;                   ///< Sample height at the start [m].
+  Real start_time = 0.0;               ///< Engine time of the load step [s].
+  Real start_top = 0.0;                ///< Top wall position at the load step [m].
+  std::int64_t steps = 0;              ///< Coupled steps done.
   std::vector<Real> time;              ///< Since the load step [s].
   std::vector<Real> settlement;        ///< Downward displacement of the top wall [m].
   std::vector<Real> top_stress;        ///< Normal stress on the top wall [Pa].
@@ -46,8 +64,16 @@ struct ConsolidationRecord {
 };
 
 /// Runs the coupled engine for `params.duration` from its current state (the caller has set
-/// the load on the top wall and the flow conditions), recording every record_interval steps.
+/// the load on the top wall and the flow conditions), recording every record_interval steps:
+/// start_consolidation() then continue_consolidation().
 ConsolidationRecord consolidate(dem::DemEngine& engine, CoupledFlow& flow, const ConsolidationParams& params);
+/// An empty record starting at the engine's current state. RunError for a duration <= 0,
+/// record_interval < 1 or n_layers < 1.
+ConsolidationRecord start_consolidation(const dem::DemEngine& engine, const ConsolidationParams& params);
+/// Continues `r` (fresh, or restored from a checkpoint with the engine and the coupling) to
+/// its end; `hook` fires at the top of the steps it is due at, except the one `r` resumes at.
+void continue_consolidation(dem::DemEngine& engine, CoupledFlow& flow, const ConsolidationParams& params,
+                            ConsolidationRecord& r, const StepHook& hook = {});
 
 /// Largest differences of a record from Terzaghi's solution.
 struct TerzaghiErrors {

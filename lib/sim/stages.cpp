@@ -5,8 +5,10 @@
 #include "dem/engine.hpp"
 #include "dem/measures.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/packing_file.hpp"
 #include "io/results_file.hpp"
+#include "sim/checkpoint_state.hpp"
 #include "sim/oedometer.hpp"
 #include "sim/pore_frame.hpp"
 #include "sim/terzaghi.hpp"
@@ -25,6 +27,28 @@ namespace {
 std::string output_path(const io::OutputParams& out, const std::string& suffix) {
   return (std::filesystem::path(out.directory) / (out.name + suffix)).string();
 }
+
+/// Writes the checkpoints of one stage: the engine plus the stage's position in the run and
+/// whatever the stage adds.
+struct Checkpointer {
+  std::string path;
+  std::int64_t interval = 0;
+  const io::FileMetadata* metadata = nullptr;
+  std::size_t stage_index = 0;
+  std::string stage_name;
+
+  io::CheckpointExtras extras() const {
+    io::CheckpointExtras x;
+    x.integers["stage_index"] = {static_cast<std::int64_t>(stage_index)};
+    x.strings["stage"] = stage_name;
+    return x;
+  }
+  void write(const dem::DemEngine& e, const io::CheckpointExtras& x) const {
+    Stopwatch clock;
+    io::write_checkpoint(path, e.snapshot(), x, *metadata);
+    spdlog::info("checkpoint at step {} (t = {:.6g} s): {} ({:.2f} s)", e.step_count(), e.time(), path, clock.seconds());
+  }
+};
 
 /// The sample as it goes from stage to stage.
 struct State {
@@ -79,46 +103,73 @@ void write_csv(const std::string& path, const std::vector<std::string>& columns,
   io::write_text_file_atomically(path, s.str());
 }
 
-StageReport run_consolidation(State& s, const RunSettings& in, const StageParams& st, io::ResultsWriter& out) {
+StageReport run_consolidation(State& s, const RunSettings& in, const StageParams& st, io::ResultsWriter& out,
+                              const Checkpointer& ckpt, const ExtrasReader* resume) {
   StageReport rep{st.name, {}, {}};
-  dem::DemEngine& e = engine_for(s, in, st);
+  dem::DemEngine& e = resume ? *s.engine : engine_for(s, in, st);
   dem::WallControl& top = e.wall_params().faces[z_max];
-  if (top.mode != dem::WallMode::stress)
+  if (!resume && top.mode != dem::WallMode::stress)
     throw InputError(fmt::format("stages.{}: a consolidation needs walls.z_max.mode = stress (the load is a "
                                  "step of its target stress)", st.name));
-  const Real s0 = top.target_stress;
-  SettleParams settle_params;
-  settle_params.max_unbalanced_force = st.max_unbalanced_force;
-  settle_params.max_steps = st.max_steps;
+  // Before the load step: settled stress and height, and the reference M and K (restored
+  // from the checkpoint when resuming).
+  Real s0 = top.target_stress, settled_stress = 0, height = 0, modulus = 0, K = 0, K_star = 0, dry_settlement = 0;
   std::int64_t settle_steps = 0;
-  if (Status r = settle(e, settle_params, &settle_steps); !r.ok()) return {st.name, r.message + "\n", r};
-  const Real height = e.walls().box.size().z();
+  if (resume) {
+    const std::vector<double>& c = resume->reals("consolidation.reference", 7);
+    s0 = c[0], settled_stress = c[1], height = c[2], modulus = c[3], K = c[4], K_star = c[5], dry_settlement = c[6];
+    settle_steps = resume->integer("consolidation.settle_steps");
+  } else {
+    SettleParams settle_params;
+    settle_params.max_unbalanced_force = st.max_unbalanced_force;
+    settle_params.max_steps = st.max_steps;
+    if (Status r = settle(e, settle_params, &settle_steps); !r.ok()) return {st.name, r.message + "\n", r};
+    height = e.walls().box.size().z();
+    settled_stress = e.walls().stress(z_max);
+    if (st.reference) {
+      dem::DemEngine dry = e;
+      dry.wall_params().faces[z_max].target_stress = s0 + st.load;
+      if (Status r = settle(dry, settle_params); !r.ok()) return {st.name, r.message + "\n", r};
+      dry_settlement = e.walls().box.hi.z() - dry.walls().box.hi.z();
+      modulus = st.load * height / dry_settlement;
+      pfv::PermeameterParams perm = in.permeameter;
+      perm.axes = {2};
+      const pfv::PermeabilityReport k = pfv::measure_permeability(s.current(), in.flow, perm, in.linear_solver);
+      K = k.axes[0].K;
+      K_star = k.axes[0].K_star;
+    }
+  }
   std::string text = fmt::format("  {:<24} {} steps to {:.4g} Pa, height {:.5g} m\n", "settled (dry)", settle_steps,
-                                 e.walls().stress(z_max), height);
-  Real modulus = 0, K = 0, dry_settlement = 0;
-  if (st.reference) {
-    dem::DemEngine dry = e;
-    dry.wall_params().faces[z_max].target_stress = s0 + st.load;
-    if (Status r = settle(dry, settle_params); !r.ok()) return {st.name, r.message + "\n", r};
-    dry_settlement = e.walls().box.hi.z() - dry.walls().box.hi.z();
-    modulus = st.load * height / dry_settlement;
-    pfv::PermeameterParams perm = in.permeameter;
-    perm.axes = {2};
-    const pfv::PermeabilityReport k = pfv::measure_permeability(s.current(), in.flow, perm, in.linear_solver);
-    K = k.axes[0].K;
+                                 settled_stress, height);
+  if (st.reference)
     text += fmt::format("  {:<24} M = {:.4g} Pa (dry step of {:.4g} Pa: settlement {:.4g} m)\n  {:<24} K = {:.4g} m^2, "
                         "K* = {:.4g}\n",
-                        "oedometric modulus", modulus, st.load, dry_settlement, "permeability (z)", K, k.axes[0].K_star);
-  }
+                        "oedometric modulus", modulus, st.load, dry_settlement, "permeability (z)", K, K_star);
+  if (resume) text += fmt::format("  {:<24} from {} at step {}\n", "restarted", resume->file(), e.step_count());
   CoupledFlow flow(in.flow, in.coupling, in.linear_solver);
   flow.set_conditions(st.pressure);
-  top.target_stress = s0 + st.load;
   ConsolidationParams cp;
   cp.duration = st.duration;
   cp.record_interval = st.record_interval;
   cp.n_layers = st.layers;
+  ConsolidationRecord r;
+  if (resume) {
+    r = get_consolidation_record(*resume);
+    flow.restore(get_coupled_flow_state(*resume), e);
+  } else {
+    top.target_stress = s0 + st.load;
+    r = start_consolidation(e, cp);
+  }
+  StepHook hook{ckpt.interval, [&](std::int64_t) {
+                  io::CheckpointExtras x = ckpt.extras();
+                  x.reals["consolidation.reference"] = {s0, settled_stress, height, modulus, K, K_star, dry_settlement};
+                  x.integers["consolidation.settle_steps"] = {settle_steps};
+                  put_consolidation_record(r, x);
+                  put_coupled_flow_state(flow.state(), x);
+                  ckpt.write(e, x);
+                }};
   Stopwatch clock;
-  const ConsolidationRecord r = consolidate(e, flow, cp);
+  continue_consolidation(e, flow, cp, r, hook);
   const double seconds = clock.seconds();
   write_coupled_frame(out, e, flow);
   s.packing_changed = true;
@@ -161,16 +212,42 @@ StageReport run_consolidation(State& s, const RunSettings& in, const StageParams
   return rep;
 }
 
-StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io::ResultsWriter& out) {
-  dem::DemEngine& e = engine_for(s, in, st);
+StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io::ResultsWriter& out,
+                     const Checkpointer& ckpt, const ExtrasReader* resume) {
+  dem::DemEngine& e = resume ? *s.engine : engine_for(s, in, st);
   CoupledFlow flow(in.flow, in.coupling, in.linear_solver);
   flow.set_conditions(st.pressure);
+  constexpr std::size_t n_columns = 1 + 2 * n_walls;
   std::vector<std::vector<Real>> rows;
-  const Real t0 = e.time();
+  Real t0 = e.time();
+  std::int64_t n = 0;
+  if (resume) {
+    t0 = resume->real("flow.start_time");
+    n = resume->integer("flow.steps");
+    const std::vector<double>& flat = resume->reals("flow.rows");
+    if (flat.size() % n_columns != 0)
+      throw InputError(fmt::format("{}: /extras/reals/flow.rows ({} values: not rows of {})", resume->file(),
+                                   flat.size(), n_columns));
+    for (std::size_t i = 0; i < flat.size(); i += n_columns)
+      rows.emplace_back(flat.begin() + static_cast<std::ptrdiff_t>(i),
+                        flat.begin() + static_cast<std::ptrdiff_t>(i + n_columns));
+    flow.restore(get_coupled_flow_state(*resume), e);
+  }
+  const std::int64_t resumed = n;
+  auto checkpoint = [&] {
+    io::CheckpointExtras x = ckpt.extras();
+    x.reals["flow.start_time"] = {t0};
+    x.integers["flow.steps"] = {n};
+    std::vector<double> flat;
+    for (const auto& row : rows) flat.insert(flat.end(), row.begin(), row.end());
+    x.reals["flow.rows"] = std::move(flat);
+    put_coupled_flow_state(flow.state(), x);
+    ckpt.write(e, x);
+  };
   Stopwatch clock;
   Status status;
-  std::int64_t n = 0;
   while (e.time() - t0 < st.duration) {
+    if (ckpt.interval > 0 && n > resumed && n % ckpt.interval == 0) checkpoint();
     flow.before_step(e);
     if (n % st.record_interval == 0) {
       std::vector<Real> row{e.time() - t0};
@@ -205,7 +282,8 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
 
 }  // namespace
 
-std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadata& metadata, ProgressStyle style) {
+std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadata& metadata, ProgressStyle style,
+                                    const RestartPoint* restart) {
   std::vector<StageParams> stages = in.stages;
   if (stages.empty()) {
     StageParams p;
@@ -213,14 +291,38 @@ std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadat
     p.kind = StageKind::pack;
     stages.push_back(p);
   }
-  io::ResultsWriter out(output_path(in.output, ".h5"), metadata);
   State s;
+  std::size_t first = 0;
+  std::optional<ExtrasReader> restored;
+  if (restart) {
+    restored.emplace(restart->data.extras, restart->path);
+    const std::int64_t index = restored->integer("stage_index");
+    const std::string& name = restored->string("stage");
+    if (index < 0 || static_cast<std::size_t>(index) >= stages.size() ||
+        stages[static_cast<std::size_t>(index)].name != name)
+      throw InputError(fmt::format("{}: a checkpoint of stage {} '{}', but the scenario's stage {} is {} (restart "
+                                   "with the scenario the checkpoint was written by)",
+                                   restart->path, index + 1, name, index + 1,
+                                   index >= 0 && static_cast<std::size_t>(index) < stages.size()
+                                       ? "'" + stages[static_cast<std::size_t>(index)].name + "'"
+                                       : std::string("missing")));
+    first = static_cast<std::size_t>(index);
+    const StageKind kind = stages[first].kind;
+    if (kind != StageKind::settle && kind != StageKind::consolidation && kind != StageKind::flow)
+      throw InputError(fmt::format("{}: stage '{}' does not step the engine and cannot be restarted", restart->path, name));
+    s.engine.emplace(dem::DemEngine::restore(restart->data.snapshot));
+    s.packing.box = s.engine->walls().box;
+    s.packing.spheres = s.engine->particles();
+  }
+  io::ResultsWriter out(output_path(in.output, ".h5"), metadata);
   std::vector<StageReport> reports;
-  for (std::size_t i = 0; i < stages.size(); ++i) {
+  for (std::size_t i = first; i < stages.size(); ++i) {
     const StageParams& st = stages[i];
-    spdlog::info("stage {}/{}: {}", i + 1, stages.size(), st.name);
+    const ExtrasReader* resume = restart && i == first ? &*restored : nullptr;
+    spdlog::info("stage {}/{}: {}{}", i + 1, stages.size(), st.name, resume ? " (restarted)" : "");
     Stopwatch clock;
     StageReport rep{st.name, {}, {}};
+    Checkpointer ckpt{output_path(in.output, "_checkpoint.h5"), in.output.checkpoint_interval, &metadata, i, st.name};
     switch (st.kind) {
       case StageKind::pack: {
         particles::Packing cloud;
@@ -255,17 +357,24 @@ std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadat
         break;
       }
       case StageKind::settle: {
-        dem::DemEngine& e = engine_for(s, in, st);
+        dem::DemEngine& e = resume ? *s.engine : engine_for(s, in, st);
         SettleParams p;
         p.max_unbalanced_force = st.max_unbalanced_force;
         p.max_steps = st.max_steps;
+        const std::int64_t start = resume ? resume->integer("settle.start_step") : e.step_count();
+        StepHook hook{ckpt.interval, [&](std::int64_t) {
+                        io::CheckpointExtras x = ckpt.extras();
+                        x.integers["settle.start_step"] = {start};
+                        ckpt.write(e, x);
+                      }};
         std::int64_t steps = 0;
-        rep.status = settle(e, p, &steps);
+        rep.status = settle(e, p, &steps, hook, start);
         out.write_frame(e.time(), e.step_count(), e.particles());
         s.packing_changed = true;
         const dem::DemMeasures m = dem::measure(e);
         rep.text = fmt::format("  {:<24} {} steps, unbalanced force {:.3g}, porosity {:.4f}; {}\n", "settled", steps,
                                m.unbalanced_force, m.porosity, wall_line(e));
+        if (resume) rep.text += fmt::format("  {:<24} from {}\n", "restarted", resume->file());
         break;
       }
       case StageKind::permeameter: {
@@ -281,8 +390,8 @@ std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadat
           rep.text += fmt::format("  {:<24} K = {:.4g} m^2, K* = {:.4g}\n", est.name, est.K, est.K_star);
         break;
       }
-      case StageKind::consolidation: rep = run_consolidation(s, in, st, out); break;
-      case StageKind::flow: rep = run_flow(s, in, st, out); break;
+      case StageKind::consolidation: rep = run_consolidation(s, in, st, out, ckpt, resume); break;
+      case StageKind::flow: rep = run_flow(s, in, st, out, ckpt, resume); break;
     }
     rep.text += fmt::format("  {:<24} {:.2f} s\n", "stage time", clock.seconds());
     reports.push_back(rep);

@@ -20,6 +20,7 @@
 #include "core/progress.hpp"
 #include "dem/dem_params.hpp"
 #include "dem/walls.hpp"
+#include "io/checkpoint_file.hpp"
 #include "io/metadata.hpp"
 #include "io/output_params.hpp"
 #include "linalg/spd_solver.hpp"
@@ -88,12 +89,24 @@ struct StageReport {
   Status status;
 };
 
+/// Where a restarted run continues: a checkpoint that run_stages() wrote, and its path.
+struct RestartPoint {
+  std::string path;
+  io::CheckpointData data;
+};
+
 /// Runs every stage in order, writing `<dir>/<name>.h5` (+ .xdmf) with a frame per stage end
 /// (and per output_interval in coupled stages), `<name>_packing.h5` after the last stage that
 /// changed the packing, and `<name>_<stage>.csv` time series for coupled stages. Stops at the
 /// first stage that fails (the results written so far are kept) and returns the reports.
 /// `metadata` (provenance, resolved configuration) goes into every file written.
+///
+/// Stages that step the engine (settle, consolidation, flow) write `<name>_checkpoint.h5`
+/// every output.checkpoint_interval steps. With `restart`, the run starts at the checkpoint's
+/// stage, from its engine, coupling and records, and continues bit for bit as the run that
+/// wrote it (same thread count); the earlier stages are not repeated. InputError when the
+/// checkpoint's stage is not the settings' stage of that number.
 std::vector<StageReport> run_stages(const RunSettings& settings, const io::FileMetadata& metadata,
-                                    ProgressStyle progress);
+                                    ProgressStyle progress, const RestartPoint* restart = nullptr);
 
 }  // namespace p2f::sim

@@ -130,6 +130,26 @@ case "$case_name" in
       fi
     done
     ls out/*.h5 out/*.xdmf > /dev/null ;;
+  run_restart_continues)
+    # A coupled run checkpointed mid-stage and restarted from the file alone (its stored
+    # configuration) ends with the same time series, to the last digit printed.
+    sed -e 's/^\(  n:\) *[0-9]*/\1 400/' -e 's/^\(  directory:\).*/\1 out/' \
+        -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.47/' -e 's/^\(    duration:\).*/\1 1 ms/' \
+        -e 's/^output:/output:\n  checkpoint_interval: 300/' "$src"/config/injection.yaml > inj.yaml
+    run_p2f 0 run inj.yaml
+    contains "stage inject: ok"
+    [ -s out/injection_checkpoint.h5 ] || fail "no checkpoint written: $(ls out)"
+    run_p2f 0 info out/injection_checkpoint.h5
+    contains "checkpoint"
+    run_p2f 0 run --restart out/injection_checkpoint.h5
+    contains "stage inject: ok"; contains "restarted"
+    grep -q "stage pack" <<<"$out" && fail "a restart repeated the earlier stages: $out"
+    cmp out/injection_inject.csv out/injection_restart_inject.csv \
+      || fail "the restarted time series differs from the uninterrupted one"
+    run_p2f 2 run
+    contains "--restart"
+    run_p2f 2 run --restart out/injection_packing.h5
+    contains "injection_packing.h5"; contains "pore2field-checkpoint" ;;
   info_describes_packing)
     small_case
     run_p2f 0 pack small.yaml -o p.h5

@@ -1,0 +1,165 @@
+#include "sim/checkpoint_state.hpp"
+
+#include "core/error.hpp"
+
+#include <fmt/format.h>
+
+namespace p2f::sim {
+
+ExtrasReader::ExtrasReader(const io::CheckpointExtras& extras, std::string file)
+    : extras_(extras), file_(std::move(file)) {}
+
+namespace {
+
+template <class Map>
+const typename Map::mapped_type& find(const Map& m, const std::string& file, std::string_view group,
+                                      const std::string& name) {
+  const auto it = m.find(name);
+  if (it == m.end())
+    throw InputError(fmt::format("{}: /extras/{}/{} (missing: not a checkpoint of this stage, or written by "
+                                 "another version)",
+                                 file, group, name));
+  return it->second;
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const Vec3& x : v) out.insert(out.end(), {x.x(), x.y(), x.z()});
+  return out;
+}
+
+std::vector<Vec3> unflatten(const std::vector<double>& v, const ExtrasReader& in, const std::string& name) {
+  if (v.size() % 3 != 0)
+    throw InputError(fmt::format("{}: /extras/reals/{} ({} values: not a multiple of 3)", in.file(), name, v.size()));
+  std::vector<Vec3> out(v.size() / 3);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec3(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  return out;
+}
+
+}  // namespace
+
+const std::vector<double>& ExtrasReader::reals(const std::string& name) const {
+  return find(extras_.reals, file_, "reals", name);
+}
+
+const std::vector<double>& ExtrasReader::reals(const std::string& name, std::size_t size) const {
+  const std::vector<double>& v = reals(name);
+  if (v.size() != size)
+    throw InputError(fmt::format("{}: /extras/reals/{} ({} values, expected {})", file_, name, v.size(), size));
+  return v;
+}
+
+const std::vector<std::int64_t>& ExtrasReader::integers(const std::string& name) const {
+  return find(extras_.integers, file_, "integers", name);
+}
+
+std::int64_t ExtrasReader::integer(const std::string& name) const {
+  const std::vector<std::int64_t>& v = integers(name);
+  if (v.size() != 1)
+    throw InputError(fmt::format("{}: /extras/integers/{} ({} values, expected 1)", file_, name, v.size()));
+  return v[0];
+}
+
+const std::string& ExtrasReader::string(const std::string& name) const {
+  return find(extras_.strings, file_, "strings", name);
+}
+
+void put_coupled_flow_state(const CoupledFlowState& s, io::CheckpointExtras& x) {
+  const pfv::FlowSolution& f = s.solution;
+  const CouplingTimes& c = s.counts;
+  x.integers["coupling.has_mesh"] = {s.has_mesh ? 1 : 0};
+  x.reals["coupling.mesh_box"] = {s.mesh_box.lo.x(), s.mesh_box.lo.y(), s.mesh_box.lo.z(),
+                                  s.mesh_box.hi.x(), s.mesh_box.hi.y(), s.mesh_box.hi.z()};
+  x.reals["coupling.mesh_position"] = flatten(s.mesh_position);
+  x.reals["coupling.mesh_radius"] = s.mesh_radius;
+  x.reals["coupling.warm_start"] = s.warm_start;
+  x.integers["coupling.mesh_step"] = {s.mesh_step};
+  x.reals["coupling.cell_pressure"] = f.cell_pressure;
+  x.integers["coupling.isolated"] = std::vector<std::int64_t>(f.isolated.begin(), f.isolated.end());
+  x.reals["coupling.throat_flux"] = f.throat_flux;
+  x.reals["coupling.face_inflow"] = std::vector<double>(f.face_inflow.begin(), f.face_inflow.end());
+  x.integers["coupling.solution_counts"] = {f.n_unknowns, f.n_isolated_cells, f.refactorised ? 1 : 0};
+  x.reals["coupling.solution_sums"] = {f.isolated_void_volume, f.net_inflow,           f.volume_rate,
+                                       f.storage_rate,         f.isolated_volume_rate, f.mass_balance_error};
+  x.reals["coupling.drag_rate"] = {s.drag_rate};
+  x.reals["coupling.worst_mass_balance"] = {s.worst_mass_balance};
+  x.integers["coupling.last_solve_step"] = {s.last_solve_step};
+  x.integers["coupling.counts"] = {c.steps, c.solves, c.remeshes, c.factorisations};
+}
+
+CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
+  CoupledFlowState s;
+  s.has_mesh = in.integer("coupling.has_mesh") != 0;
+  const std::vector<double>& b = in.reals("coupling.mesh_box", 6);
+  s.mesh_box = Box{Vec3(b[0], b[1], b[2]), Vec3(b[3], b[4], b[5])};
+  s.mesh_position = unflatten(in.reals("coupling.mesh_position"), in, "coupling.mesh_position");
+  s.mesh_radius = in.reals("coupling.mesh_radius", s.mesh_position.size());
+  s.warm_start = in.reals("coupling.warm_start");
+  s.mesh_step = in.integer("coupling.mesh_step");
+  pfv::FlowSolution& f = s.solution;
+  f.cell_pressure = in.reals("coupling.cell_pressure");
+  const std::vector<std::int64_t>& iso = in.integers("coupling.isolated");
+  f.isolated.assign(iso.begin(), iso.end());
+  f.throat_flux = in.reals("coupling.throat_flux");
+  const std::vector<double>& q = in.reals("coupling.face_inflow", f.face_inflow.size());
+  std::copy(q.begin(), q.end(), f.face_inflow.begin());
+  const std::vector<std::int64_t>& n = in.integers("coupling.solution_counts");
+  if (n.size() != 3) throw InputError(fmt::format("{}: /extras/integers/coupling.solution_counts (expected 3 values)", in.file()));
+  f.n_unknowns = n[0];
+  f.n_isolated_cells = n[1];
+  f.refactorised = n[2] != 0;
+  const std::vector<double>& r = in.reals("coupling.solution_sums", 6);
+  f.isolated_void_volume = r[0];
+  f.net_inflow = r[1];
+  f.volume_rate = r[2];
+  f.storage_rate = r[3];
+  f.isolated_volume_rate = r[4];
+  f.mass_balance_error = r[5];
+  s.drag_rate = in.real("coupling.drag_rate");
+  s.worst_mass_balance = in.real("coupling.worst_mass_balance");
+  s.last_solve_step = in.integer("coupling.last_solve_step");
+  const std::vector<std::int64_t>& c = in.integers("coupling.counts");
+  if (c.size() != 4) throw InputError(fmt::format("{}: /extras/integers/coupling.counts (expected 4 values)", in.file()));
+  s.counts.steps = c[0];
+  s.counts.solves = c[1];
+  s.counts.remeshes = c[2];
+  s.counts.factorisations = c[3];
+  return s;
+}
+
+void put_consolidation_record(const ConsolidationRecord& r, io::CheckpointExtras& x) {
+  x.reals["consolidation.start"] = {r.height, r.start_time, r.start_top};
+  x.integers["consolidation.steps"] = {r.steps};
+  x.reals["consolidation.time"] = r.time;
+  x.reals["consolidation.settlement"] = r.settlement;
+  x.reals["consolidation.top_stress"] = r.top_stress;
+  x.reals["consolidation.bottom_stress"] = r.bottom_stress;
+  x.reals["consolidation.layer_height"] = r.layer_height;
+  std::vector<double> p;
+  for (const std::vector<Real>& row : r.layer_pressure) p.insert(p.end(), row.begin(), row.end());
+  x.reals["consolidation.layer_pressure"] = p;
+}
+
+ConsolidationRecord get_consolidation_record(const ExtrasReader& in) {
+  ConsolidationRecord r;
+  const std::vector<double>& start = in.reals("consolidation.start", 3);
+  r.height = start[0];
+  r.start_time = start[1];
+  r.start_top = start[2];
+  r.steps = in.integer("consolidation.steps");
+  r.time = in.reals("consolidation.time");
+  const std::size_t n = r.time.size();
+  r.settlement = in.reals("consolidation.settlement", n);
+  r.top_stress = in.reals("consolidation.top_stress", n);
+  r.bottom_stress = in.reals("consolidation.bottom_stress", n);
+  r.layer_height = in.reals("consolidation.layer_height");
+  const std::size_t L = r.layer_height.size();
+  const std::vector<double>& p = in.reals("consolidation.layer_pressure", n * L);
+  for (std::size_t i = 0; i < n; ++i)
+    r.layer_pressure.emplace_back(p.begin() + static_cast<std::ptrdiff_t>(i * L),
+                                  p.begin() + static_cast<std::ptrdiff_t>((i + 1) * L));
+  return r;
+}
+
+}  // namespace p2f::sim

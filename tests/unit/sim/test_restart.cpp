@@ -1,0 +1,194 @@
+// Checkpoints and restarts of staged runs (issue 6): a run restarted from a checkpoint written
+// in a settle, consolidation or flow stage ends in exactly the state of the run that was not
+// interrupted (positions compared bit for bit, time series line for line), with the coupling
+// carried over (held forces between solves, a compressible fluid's pressures, records so far).
+#include "../io/io_test_support.hpp"
+
+#include "io/checkpoint_file.hpp"
+#include "io/packing_file.hpp"
+#include "packing/packer.hpp"
+#include "particles/loose_cloud.hpp"
+#include "sim/stages.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+using namespace p2f;
+using p2f::io::test::read_file;
+using p2f::io::test::TempDir;
+
+namespace {
+
+/// 300 beads of 1 mm packed once for every test of this file.
+const std::string& packing_file() {
+  static TempDir dir;
+  static const std::string path = [&] {
+    particles::PsdParams psd;
+    particles::LooseCloudParams cloud;
+    cloud.n = 300;
+    cloud.seed = 5;
+    cloud.aspect = Vec3(1, 1, 1.5);
+    dem::DemParams dem;
+    dem.threads = 1;
+    packing::PackParams pack;
+    pack.target_porosity = 0.45;
+    const packing::PackResult r = packing::pack(particles::make_loose_cloud(psd, cloud), {}, dem, pack);
+    REQUIRE(r.status.ok());
+    const std::string p = dir.file("packed.h5");
+    io::write_packing(p, r.packing, {}, {});
+    return p;
+  }();
+  return path;
+}
+
+sim::StageParams stage(std::string name, sim::StageKind kind) {
+  sim::StageParams s;
+  s.name = std::move(name);
+  s.kind = kind;
+  s.walls.faces[z_max].mode = dem::WallMode::stress;
+  s.walls.faces[z_max].target_stress = 10e3;
+  return s;
+}
+
+sim::RunSettings settings(const TempDir& dir) {
+  sim::RunSettings in;
+  in.dem.threads = 1;
+  in.flow.viscosity = 0.1;
+  in.output.directory = dir.path().string();
+  in.output.name = "run";
+  in.output.write_text = false;
+  sim::StageParams load = stage("load", sim::StageKind::load);
+  load.packing = packing_file();
+  in.stages.push_back(load);
+  return in;
+}
+
+struct Outcome {
+  particles::Packing packing;
+  std::string csv;
+  std::vector<sim::StageReport> reports;
+};
+
+Outcome run(const sim::RunSettings& in, const std::string& stem, const std::string& csv_stage,
+            const sim::RestartPoint* restart = nullptr) {
+  sim::RunSettings s = in;
+  s.output.name = stem;
+  Outcome o;
+  o.reports = sim::run_stages(s, {}, ProgressStyle::none, restart);
+  for (const sim::StageReport& r : o.reports) {
+    INFO(r.name << ": " << r.status.message);
+    REQUIRE(r.status.ok());
+  }
+  const std::filesystem::path dir(s.output.directory);
+  o.packing = io::read_packing((dir / (stem + "_packing.h5")).string());
+  if (!csv_stage.empty()) o.csv = read_file((dir / (stem + "_" + csv_stage + ".csv")).string());
+  return o;
+}
+
+/// Runs `in` whole with a checkpoint interval that leaves one checkpoint in the last stage,
+/// restarts from it and compares.
+void check_restart(sim::RunSettings in, const std::string& last_stage, std::int64_t interval,
+                   bool between_solves = false) {
+  TempDir dir;
+  in.output.directory = dir.path().string();
+  in.output.checkpoint_interval = interval;
+  const Outcome whole = run(in, "run", last_stage);
+  const std::string checkpoint = dir.file("run_checkpoint.h5");
+  REQUIRE(std::filesystem::exists(checkpoint));
+  const sim::RestartPoint restart{checkpoint, io::read_checkpoint(checkpoint)};
+  REQUIRE(restart.data.extras.strings.at("stage") == last_stage);
+  REQUIRE(restart.data.snapshot.step_count > 0);
+  if (between_solves) {  // the checkpoint's step holds the forces of an earlier solve
+    const std::int64_t since = restart.data.snapshot.step_count - restart.data.extras.integers.at("coupling.last_solve_step")[0];
+    INFO("steps since the last solve: " << since);
+    REQUIRE(since > 0);
+    REQUIRE(since < in.coupling.solve_interval);
+  }
+  const Outcome resumed = run(in, "run_restart", last_stage, &restart);
+  REQUIRE(resumed.reports.size() == 1);  // the earlier stages are not repeated
+  CHECK(resumed.reports[0].name == last_stage);
+  CHECK(resumed.csv == whole.csv);
+  REQUIRE(resumed.packing.spheres.n() == whole.packing.spheres.n());
+  CHECK(resumed.packing.box.lo == whole.packing.box.lo);
+  CHECK(resumed.packing.box.hi == whole.packing.box.hi);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < whole.packing.spheres.n(); ++i)
+    differ += resumed.packing.spheres.position[i] != whole.packing.spheres.position[i] ||
+              resumed.packing.spheres.id[i] != whole.packing.spheres.id[i];
+  CHECK(differ == 0);
+}
+
+}  // namespace
+
+TEST_CASE("restart: a flow stage continues bit for bit (held forces, compressible fluid)", "[sim][restart]") {
+  TempDir dir;
+  sim::RunSettings in = settings(dir);
+  in.coupling.solve_interval = 3;            // the checkpoint falls between solves
+  in.coupling.bulk_modulus = 2e9;            // pressures carried from step to step and across remeshes
+  in.coupling.remesh_displacement = 0.01;    // several remeshes before and after the checkpoint
+  in.stages.push_back(stage("settle", sim::StageKind::settle));
+  sim::StageParams inject = stage("inject", sim::StageKind::flow);
+  inject.pressure[z_min].imposed_pressure = true;
+  inject.pressure[z_min].pressure = 2e3;
+  inject.pressure[z_max].imposed_pressure = true;
+  inject.duration = 6e-4;
+  inject.record_interval = 7;
+  in.stages.push_back(inject);
+  check_restart(in, "inject", 302, true);
+}
+
+TEST_CASE("restart: a consolidation continues bit for bit with its records and reference", "[sim][restart]") {
+  TempDir dir;
+  sim::RunSettings in = settings(dir);
+  sim::StageParams c = stage("consolidate", sim::StageKind::consolidation);
+  c.pressure[z_max].imposed_pressure = true;
+  c.load = 10e3;
+  c.duration = 5e-4;
+  c.record_interval = 10;
+  c.layers = 4;
+  in.stages.push_back(c);
+  check_restart(in, "consolidate", 250);
+}
+
+TEST_CASE("restart: a settle stage continues bit for bit", "[sim][restart]") {
+  TempDir dir;
+  sim::RunSettings in = settings(dir);
+  sim::StageParams s = stage("settle", sim::StageKind::settle);
+  s.walls.faces[z_max].target_stress = 30e3;  // a new load: a few thousand steps to settle
+  in.stages.push_back(s);
+  check_restart(in, "settle", 150);  // not a multiple of the check interval (200): crossed, not hit
+}
+
+TEST_CASE("restart: a checkpoint of another scenario is refused, naming the file and the stages", "[sim][restart]") {
+  TempDir dir;
+  sim::RunSettings in = settings(dir);
+  in.output.checkpoint_interval = 100;
+  sim::StageParams s = stage("settle", sim::StageKind::settle);
+  s.walls.faces[z_max].target_stress = 30e3;
+  in.stages.push_back(s);
+  run(in, "run", "");
+  const std::string checkpoint = dir.file("run_checkpoint.h5");
+  const sim::RestartPoint restart{checkpoint, io::read_checkpoint(checkpoint)};
+  in.stages[1].name = "compress";
+  try {
+    run(in, "again", "", &restart);
+    FAIL("a checkpoint of stage 'settle' restarted a scenario whose stage 2 is 'compress'");
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    CHECK_THAT(m, Catch::Contains(checkpoint));
+    CHECK_THAT(m, Catch::Contains("'settle'"));
+    CHECK_THAT(m, Catch::Contains("'compress'"));
+  }
+}
+
+TEST_CASE("restart: checkpoint_interval 0 writes no checkpoint", "[sim][restart]") {
+  TempDir dir;
+  sim::RunSettings in = settings(dir);
+  in.output.checkpoint_interval = 0;
+  sim::StageParams s = stage("settle", sim::StageKind::settle);
+  s.walls.faces[z_max].target_stress = 30e3;
+  in.stages.push_back(s);
+  run(in, "run", "");
+  CHECK_FALSE(std::filesystem::exists(dir.file("run_checkpoint.h5")));
+}
