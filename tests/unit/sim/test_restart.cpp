@@ -124,6 +124,8 @@ void check_restart(sim::RunSettings in, const std::string& last_stage, std::int6
 TEST_CASE("restart: a flow stage continues bit for bit (held forces, compressible fluid)", "[sim][restart]") {
   TempDir dir;
   sim::RunSettings in = settings(dir);
+  in.dem.threads = GENERATE(1, 2);  // exact for a given thread count
+  INFO("threads: " << in.dem.threads);
   in.coupling.solve_interval = 3;            // the checkpoint falls between solves
   in.coupling.bulk_modulus = 2e9;            // pressures carried from step to step and across remeshes
   in.coupling.remesh_displacement = 0.01;    // several remeshes before and after the checkpoint
