@@ -96,6 +96,14 @@ void read_stage(MapReader& r, sim::StageParams& p) {
     r.integer("record_interval", p.record_interval, AtLeast{1});
     r.integer("output_interval", p.output_interval, AtLeast{0});
   }
+  if (p.kind == sim::StageKind::flow && r.has("injection")) {
+    MapReader inj = r.section("injection");
+    inj.vec3("position", p.injection_position, InRange{0.0, 1.0});
+    inj.quantity("rate", p.injection_rate, units::flow_rate);
+    inj.finish();
+    if (p.injection_rate == 0.0)
+      throw input_error(inj.location(), inj.path() + ".rate", "0", "an injection needs a nonzero rate");
+  }
   if (p.kind == sim::StageKind::consolidation) {
     r.quantity("load", p.load, units::pressure, Positive{});
     r.boolean("reference", p.reference);

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace p2f::sim {
 
@@ -121,6 +122,7 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
     solution_.cell_pressure.assign(next->mesh.n_cells(), 0.0);
   }
   mesh_ = std::move(next);
+  locate_sources();
   ++times_.remeshes;
   drag_rate_ = estimate_drag_rate(engine);
   engine.set_drag_rate(drag_rate_ * static_cast<Real>(coupling_.solve_interval));
@@ -137,6 +139,34 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
                 "(contacts alone {:.4g} s), {:.3f} s",
                 engine.step_count(), mesh_->mesh.n_cells(), mesh_->flow->n_pores(), drag_rate_, stable,
                 engine.critical_time_step(), clock.seconds());
+}
+
+void CoupledFlow::set_sources(std::vector<PointSource> sources) {
+  for (const PointSource& q : sources)
+    if (!q.position.allFinite() || !std::isfinite(q.rate))
+      throw RunError("coupled flow: a point source needs a finite position and rate");
+  sources_ = std::move(sources);
+  locate_sources();
+}
+
+Real CoupledFlow::source_rate() const {
+  Real total = 0;
+  for (const PointSource& q : sources_) total += q.rate;
+  return total;
+}
+
+void CoupledFlow::locate_sources() {
+  source_cells_.clear();
+  if (!mesh_) return;
+  const std::vector<Vec3>& centre = mesh_->geometry.power_centre;
+  if (!sources_.empty() && centre.empty()) throw RunError("coupled flow: a point source in a mesh without cells");
+  for (const PointSource& q : sources_) {
+    std::size_t best = 0;
+    Real best_d2 = std::numeric_limits<Real>::infinity();
+    for (std::size_t k = 0; k < centre.size(); ++k)
+      if (const Real d2 = (centre[k] - q.position).squaredNorm(); d2 < best_d2) best_d2 = d2, best = k;
+    source_cells_.push_back(best);
+  }
 }
 
 CoupledFlowState CoupledFlow::state() const {
@@ -178,6 +208,7 @@ void CoupledFlow::restore(const CoupledFlowState& st, const dem::DemEngine& engi
                                  st.solution.cell_pressure.size(), mesh_->mesh.n_cells()));
     mesh_->flow->set_warm_start(st.warm_start);
   }
+  locate_sources();
   solution_ = st.solution;
   drag_rate_ = st.drag_rate;
   worst_mass_balance_ = st.worst_mass_balance;
@@ -244,6 +275,7 @@ void CoupledFlow::before_step(dem::DemEngine& engine) {
   particles::ParticleSet& sp = engine.particles();
   Stopwatch clock;
   pfv::cell_volume_rates(mesh_->mesh, mesh_->volumes, sp.velocity, engine.walls().velocity, rates_);
+  for (std::size_t i = 0; i < sources_.size(); ++i) rates_[source_cells_[i]] -= sources_[i].rate;
   times_.volume_rates += clock.seconds();
   clock.restart();
   pfv::TransientTerms terms;

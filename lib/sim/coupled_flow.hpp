@@ -52,6 +52,13 @@ struct CouplingParams {
   void validate() const;
 };
 
+/// Fluid injected at a point (YAML `stages.<name>.injection`): a source of `rate` in the pore
+/// whose centre (the cell's power centre) is nearest `position`, located again at each remesh.
+struct PointSource {
+  Vec3 position = Vec3::Zero();  ///< [m]
+  Real rate = 0.0;               ///< Volume injected per second [m^3/s]; negative: extraction.
+};
+
 /// Wall-clock time of each phase of the coupled steps [s].
 struct CouplingTimes {
   double volume_rates = 0, solve = 0, forces = 0, remesh = 0;
@@ -84,6 +91,13 @@ class CoupledFlow {
   /// Pressure conditions on the faces from now on.
   void set_conditions(const pfv::BoundaryConditions& bc) { bc_ = bc; }
   const pfv::BoundaryConditions& conditions() const { return bc_; }
+  /// Point sources from now on (located on the current mesh and at each remesh).
+  void set_sources(std::vector<PointSource> sources);
+  /// Cell of the current mesh that each source feeds.
+  const std::vector<std::size_t>& source_cells() const { return source_cells_; }
+  /// Total rate of the sources [m^3/s] (in the solutions' volume_rate with the opposite sign:
+  /// a source is a pore whose volume shrinks at that rate).
+  Real source_rate() const;
 
   /// One coupled update before `engine.step()`: remesh if due, solve, set the engine's external
   /// forces (fluid + buoyancy) and the walls' fluid loads. Throws RunError for a fixed time
@@ -115,12 +129,15 @@ class CoupledFlow {
   struct Mesh;
   std::unique_ptr<Mesh> build_mesh(particles::Packing packing, std::int64_t step) const;
   bool remesh_due(const dem::DemEngine& engine) const;
+  void locate_sources();
   Real estimate_drag_rate(const dem::DemEngine& engine);
 
   pfv::FlowParams flow_;
   CouplingParams coupling_;
   linalg::SolverParams solver_;
   pfv::BoundaryConditions bc_{};
+  std::vector<PointSource> sources_;
+  std::vector<std::size_t> source_cells_;
   std::unique_ptr<Mesh> mesh_;
   pfv::FlowSolution solution_;
   std::vector<Real> rates_;

@@ -217,7 +217,15 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
   dem::DemEngine& e = resume ? *s.engine : engine_for(s, in, st);
   CoupledFlow flow(in.flow, in.coupling, in.linear_solver);
   flow.set_conditions(st.pressure);
-  constexpr std::size_t n_columns = 1 + 2 * n_walls;
+  const bool injecting = st.injection_rate != 0.0;
+  // The source sits where it was at the stage's start (a restart keeps that point).
+  Vec3 source = e.walls().box.lo + st.injection_position.cwiseProduct(e.walls().box.size());
+  if (resume && injecting) {
+    const std::vector<double>& q = resume->reals("flow.source_position", 3);
+    source = Vec3(q[0], q[1], q[2]);
+  }
+  if (injecting) flow.set_sources({PointSource{source, st.injection_rate}});
+  const std::size_t n_columns = 1 + 2 * n_walls + (injecting ? 2 : 0);
   std::vector<std::vector<Real>> rows;
   Real t0 = e.time();
   std::int64_t n = 0;
@@ -238,6 +246,7 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
     io::CheckpointExtras x = ckpt.extras();
     x.reals["flow.start_time"] = {t0};
     x.integers["flow.steps"] = {n};
+    if (injecting) x.reals["flow.source_position"] = {source.x(), source.y(), source.z()};
     std::vector<double> flat;
     for (const auto& row : rows) flat.insert(flat.end(), row.begin(), row.end());
     x.reals["flow.rows"] = std::move(flat);
@@ -253,6 +262,10 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
       std::vector<Real> row{e.time() - t0};
       for (Real q : flow.solution().face_inflow) row.push_back(q);
       for (int w = 0; w < n_walls; ++w) row.push_back(e.walls().stress(w));
+      if (injecting) {
+        row.push_back(flow.source_rate());
+        row.push_back(flow.solution().cell_pressure[flow.source_cells()[0]]);
+      }
       rows.push_back(std::move(row));
     }
     if (st.output_interval > 0 && n % st.output_interval == 0) write_coupled_frame(out, e, flow);
@@ -266,6 +279,10 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
   std::vector<std::string> cols{"time"};
   for (int w = 0; w < n_walls; ++w) cols.push_back(std::string("inflow_") + std::string(wall_name(w)));
   for (int w = 0; w < n_walls; ++w) cols.push_back(std::string("stress_") + std::string(wall_name(w)));
+  if (injecting) {
+    cols.push_back("injection_rate");
+    cols.push_back("injection_pressure");
+  }
   const std::string csv = output_path(in.output, "_" + st.name + ".csv");
   write_csv(csv, cols, rows);
   const pfv::FlowSolution& f = flow.solution();
@@ -277,6 +294,10 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
       "coupled run", t.steps, clock.seconds(), t.volume_rates, t.solve, t.forces, t.remesh, e.time_step(), "inflow",
       f.face_inflow[0], f.face_inflow[1], f.face_inflow[2], f.face_inflow[3], f.face_inflow[4], f.face_inflow[5],
       flow.worst_mass_balance(), "time series", csv);
+  if (injecting)
+    text += fmt::format("  {:<24} {:.4g} m^3/s at ({:.4g}, {:.4g}, {:.4g}) m; pore pressure there {:.4g} Pa\n", "injection",
+                        flow.source_rate(), source.x(), source.y(), source.z(),
+                        f.cell_pressure[flow.source_cells()[0]]);
   return {st.name, text, status};
 }
 

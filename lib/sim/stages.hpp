@@ -12,7 +12,8 @@
 ///                 sample's own oedometric modulus M) and a permeameter along z (K), compared
 ///                 with Terzaghi's solution (c_v = K M / mu)
 ///   flow          coupled DEM-PFV for `duration` with the stage's walls and face pressures
-///                 (permeameter under load, injection through a face)
+///                 (permeameter under load, injection through a face) and an optional point
+///                 source (injection at a point)
 /// Model no more than the scene needs: dry stages carry no fluid, the mesh exists only in
 /// coupled stages and is rebuilt only when something moved.
 
@@ -50,6 +51,11 @@ struct StageParams {
   dem::WallParams walls;
   /// consolidation, flow: faces with an imposed pressure (YAML `pressure.<face>`); others no flux.
   pfv::BoundaryConditions pressure{};
+  /// flow: a point source (YAML `injection: {position, rate}`): position as fractions of the
+  /// box at the stage's start (0..1 per axis; [0.5, 0.5, 0.5] is the centre) and volume rate
+  /// [m^3/s]; rate 0: none.
+  Vec3 injection_position = Vec3::Constant(0.5);
+  Real injection_rate = 0.0;
   /// consolidation, flow: simulated time [s], > 0.
   Real duration = 0.0;
   /// consolidation: stress step on the top wall (z_max) over its settled stress [Pa], > 0.
