@@ -1,6 +1,6 @@
 /// \file Coupled DEM-PFV step cost against a dry DEM step on the same dense packing.
 ///
-///   bench_coupled <packing.txt|.h5> <steps> <threads> [viscosity] [solve_interval]
+///   bench_coupled <packing.txt|.h5> <steps> <threads> [viscosity] [solve_interval (0: automatic)]
 ///
 /// Loads the packing (e.g. benchmarks/results/packings/dem_<kind>_<n>.txt from bench_dem make),
 /// builds a DemEngine (E = 1e7, alpha = 0.5, friction 30 deg, density 2500, fixed frictionless
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
                "remeshes,ratio,dt_dry,dt_coupled,drag_rate\n");
   const double ms = 1e3 / static_cast<double>(steps);
   fmt::print("{},{},{},{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{},{:.3g},{:.4g},{:.4g},{:.4g}\n",
-             p.spheres.n(), threads, cp.solve_interval, steps, coupled.mesh().n_cells(), dry_s * ms, coupled_s * ms, dem_s * ms,
+             p.spheres.n(), threads, coupled.solve_interval(), steps, coupled.mesh().n_cells(), dry_s * ms, coupled_s * ms, dem_s * ms,
              (t.volume_rates - before.volume_rates) * ms, (t.solve - before.solve) * ms,
              (t.forces - before.forces) * ms, first_mesh_s, t.remeshes - 1, coupled_s / dry_s, dry.time_step(),
              wet.time_step(), coupled.drag_rate());

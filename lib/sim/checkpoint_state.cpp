@@ -85,6 +85,7 @@ void put_coupled_flow_state(const CoupledFlowState& s, io::CheckpointExtras& x) 
   x.reals["coupling.drag_rate"] = {s.drag_rate};
   x.reals["coupling.worst_mass_balance"] = {s.worst_mass_balance};
   x.integers["coupling.last_solve_step"] = {s.last_solve_step};
+  x.integers["coupling.solve_interval"] = {s.solve_interval};
   x.integers["coupling.counts"] = {c.steps, c.solves, c.remeshes, c.factorisations};
 }
 
@@ -119,6 +120,7 @@ CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
   s.drag_rate = in.real("coupling.drag_rate");
   s.worst_mass_balance = in.real("coupling.worst_mass_balance");
   s.last_solve_step = in.integer("coupling.last_solve_step");
+  s.solve_interval = in.integer("coupling.solve_interval");
   const std::vector<std::int64_t>& c = in.integers("coupling.counts");
   if (c.size() != 4) throw InputError(fmt::format("{}: /extras/integers/coupling.counts (expected 4 values)", in.file()));
   s.counts.steps = c[0];

@@ -23,7 +23,7 @@ void CouplingParams::validate() const {
     throw bad("remesh_displacement", remesh_displacement, "must be > 0");
   if (!(fluid_density > 0) || !std::isfinite(fluid_density)) throw bad("fluid_density", fluid_density, "must be > 0");
   if (drag_iterations < 1) throw bad("drag_iterations", drag_iterations, "must be >= 1");
-  if (solve_interval < 1) throw bad("solve_interval", static_cast<double>(solve_interval), "must be >= 1");
+  if (solve_interval < 0) throw bad("solve_interval", static_cast<double>(solve_interval), "must be >= 0");
 }
 
 /// Everything built per mesh.
@@ -125,7 +125,17 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
   locate_sources();
   ++times_.remeshes;
   drag_rate_ = estimate_drag_rate(engine);
-  engine.set_drag_rate(drag_rate_ * static_cast<Real>(coupling_.solve_interval));
+  solve_interval_ = coupling_.solve_interval;
+  if (solve_interval_ == 0) {  // automatic: lambda k dt <= auto_drag_per_solve at the drag-free step
+    engine.set_drag_rate(0.0);
+    const Real dt0 = engine.params().time_step > 0 ? engine.params().time_step
+                                                   : engine.params().time_step_safety * engine.stable_time_step();
+    const Real k = drag_rate_ > 0 ? std::floor(CouplingParams::auto_drag_per_solve / (drag_rate_ * dt0))
+                                  : static_cast<Real>(CouplingParams::max_auto_solve_interval);
+    solve_interval_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::min<Real>(k, 1e6)), 1,
+                                               CouplingParams::max_auto_solve_interval);
+  }
+  engine.set_drag_rate(drag_rate_ * static_cast<Real>(solve_interval_));
   const Real stable = engine.stable_time_step();
   if (engine.params().time_step > 0 && engine.params().time_step > stable)
     throw RunError(fmt::format(
@@ -133,11 +143,11 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
         "critical step {:.4g} s, fluid drag rate {:.4g} 1/s with viscosity {:g} Pa s, solved every {} "
         "steps); lower dem.time_step or set it to 0 (automatic)",
         engine.params().time_step, stable, engine.critical_time_step(), drag_rate_, flow_.viscosity,
-        coupling_.solve_interval));
+        solve_interval_));
   times_.remesh += clock.seconds();
-  spdlog::debug("coupled flow: remesh at step {}: {} cells, {} pores, drag rate {:.4g} 1/s, stable step {:.4g} s "
-                "(contacts alone {:.4g} s), {:.3f} s",
-                engine.step_count(), mesh_->mesh.n_cells(), mesh_->flow->n_pores(), drag_rate_, stable,
+  spdlog::debug("coupled flow: remesh at step {}: {} cells, {} pores, drag rate {:.4g} 1/s, solved every {} steps, "
+                "stable step {:.4g} s (contacts alone {:.4g} s), {:.3f} s",
+                engine.step_count(), mesh_->mesh.n_cells(), mesh_->flow->n_pores(), drag_rate_, solve_interval_, stable,
                 engine.critical_time_step(), clock.seconds());
 }
 
@@ -147,6 +157,7 @@ void CoupledFlow::set_sources(std::vector<PointSource> sources) {
       throw RunError("coupled flow: a point source needs a finite position and rate");
   sources_ = std::move(sources);
   locate_sources();
+  last_solve_step_ = -1;  // solved anew at the next update
 }
 
 Real CoupledFlow::source_rate() const {
@@ -185,6 +196,7 @@ CoupledFlowState CoupledFlow::state() const {
   st.drag_rate = drag_rate_;
   st.worst_mass_balance = worst_mass_balance_;
   st.last_solve_step = last_solve_step_;
+  st.solve_interval = solve_interval_;
   st.counts = times_;
   st.counts.volume_rates = st.counts.solve = st.counts.forces = st.counts.remesh = 0.0;
   return st;
@@ -213,6 +225,7 @@ void CoupledFlow::restore(const CoupledFlowState& st, const dem::DemEngine& engi
   drag_rate_ = st.drag_rate;
   worst_mass_balance_ = st.worst_mass_balance;
   last_solve_step_ = st.last_solve_step;
+  solve_interval_ = st.solve_interval;
   times_ = st.counts;
   times_.remesh = clock.seconds();
 }
@@ -270,7 +283,7 @@ void CoupledFlow::before_step(dem::DemEngine& engine) {
   }
   ++times_.steps;
   // Between solves the forces of the last one stay in the engine's external forces.
-  if (!fresh && last_solve_step_ >= 0 && engine.step_count() - last_solve_step_ < coupling_.solve_interval) return;
+  if (!fresh && last_solve_step_ >= 0 && engine.step_count() - last_solve_step_ < solve_interval_) return;
   last_solve_step_ = engine.step_count();
   particles::ParticleSet& sp = engine.particles();
   Stopwatch clock;

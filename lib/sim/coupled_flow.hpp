@@ -40,12 +40,16 @@ struct CouplingParams {
   bool buoyancy = false;
   /// Fluid density [kg/m^3], > 0 (buoyancy).
   Real fluid_density = 1000.0;
-  /// Solve the pressures every this many steps [-], >= 1; the forces are held in between. The
+  /// Solve the pressures every this many steps [-], >= 0; the forces are held in between. The
   /// drag rate given to the engine is multiplied by it (a force held for k steps acts as a k
-  /// times stiffer explicit drag), so the time step stays stable. 1: every step (exact mass
-  /// balance of every step); with water the drag is weak (lambda dt ~ 1e-3) and 10 costs nothing
-  /// in stability.
-  std::int64_t solve_interval = 1;
+  /// times stiffer explicit drag), so the time step stays stable. 1: every step (the mass
+  /// balance of every step). 0: chosen at each remesh as the largest k <= max_auto_solve_interval
+  /// with lambda k dt <= auto_drag_per_solve (the drag relaxes the velocities by at most that
+  /// fraction between two solves): 1 for a viscous fluid that sets the time step, ~10-20 with
+  /// water, where a solve per step is wasted work.
+  std::int64_t solve_interval = 0;
+  static constexpr Real auto_drag_per_solve = 0.05;
+  static constexpr std::int64_t max_auto_solve_interval = 20;
   /// Power iterations of the drag-rate estimate per remesh [-], >= 1.
   int drag_iterations = 12;
 
@@ -78,6 +82,7 @@ struct CoupledFlowState {
   pfv::FlowSolution solution;        ///< Without solver report and timings.
   std::vector<Real> warm_start;      ///< The pressure system's last unknowns (iterative solvers).
   Real drag_rate = 0.0;
+  std::int64_t solve_interval = 1;
   Real worst_mass_balance = 0.0;
   std::int64_t last_solve_step = -1;
   CouplingTimes counts;              ///< Counters carried on; the times restart from 0.
@@ -89,7 +94,10 @@ class CoupledFlow {
   ~CoupledFlow();
 
   /// Pressure conditions on the faces from now on.
-  void set_conditions(const pfv::BoundaryConditions& bc) { bc_ = bc; }
+  void set_conditions(const pfv::BoundaryConditions& bc) {
+    bc_ = bc;
+    last_solve_step_ = -1;  // solved anew at the next update
+  }
   const pfv::BoundaryConditions& conditions() const { return bc_; }
   /// Point sources from now on (located on the current mesh and at each remesh).
   void set_sources(std::vector<PointSource> sources);
@@ -121,6 +129,8 @@ class CoupledFlow {
   const pfv::PoreGeometry& geometry() const;
   /// Drag rate estimated at the last remesh [1/s].
   Real drag_rate() const { return drag_rate_; }
+  /// Steps between solves in use (coupling.solve_interval, or the automatic choice).
+  std::int64_t solve_interval() const { return solve_interval_; }
   const CouplingTimes& times() const { return times_; }
   /// Largest relative mass imbalance of any solve so far [-].
   Real worst_mass_balance() const { return worst_mass_balance_; }
@@ -143,6 +153,7 @@ class CoupledFlow {
   std::vector<Real> rates_;
   std::vector<Vec3> forces_;
   Real drag_rate_ = 0.0;
+  std::int64_t solve_interval_ = 1;
   Real worst_mass_balance_ = 0.0;
   std::int64_t last_solve_step_ = -1;
   CouplingTimes times_;

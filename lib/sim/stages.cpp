@@ -196,9 +196,11 @@ StageReport run_consolidation(State& s, const RunSettings& in, const StageParams
   write_csv(csv, cols, rows);
   const CouplingTimes& t = flow.times();
   text += fmt::format("  {:<24} {} coupled steps in {:.2f} s ({:.3g} ms/step: volume rates {:.3g}, solve {:.3g}, "
-                      "forces {:.3g}, remesh {:.3g} s in {} remeshes), dt {:.3g} s, drag rate {:.3g} 1/s\n",
+                      "forces {:.3g}, remesh {:.3g} s in {} remeshes), dt {:.3g} s, drag rate {:.3g} 1/s, {} solves (every {} "
+                      "steps)\n",
                       "coupled run", t.steps, seconds, 1e3 * seconds / std::max<std::int64_t>(1, t.steps),
-                      t.volume_rates, t.solve, t.forces, t.remesh, t.remeshes, e.time_step(), flow.drag_rate());
+                      t.volume_rates, t.solve, t.forces, t.remesh, t.remeshes, e.time_step(), flow.drag_rate(), t.solves,
+                      flow.solve_interval());
   text += fmt::format("  {:<24} {:.4g} m at t = {:.4g} s; {}\n  {:<24} {:.2g}\n", "settlement", r.settlement.back(),
                       r.time.back(), wall_line(e), "worst mass balance", r.worst_mass_balance);
   if (st.reference)
@@ -289,9 +291,11 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
   const CouplingTimes& t = flow.times();
   std::string text = fmt::format(
       "  {:<24} {} coupled steps in {:.2f} s (volume rates {:.3g}, solve {:.3g}, forces {:.3g}, remesh {:.3g} s), "
-      "dt {:.3g} s\n  {:<24} x {:.4g} / {:.4g}, y {:.4g} / {:.4g}, z {:.4g} / {:.4g} m^3/s; worst mass balance {:.2g}\n"
+      "dt {:.3g} s, {}\n  {:<24} x {:.4g} / {:.4g}, y {:.4g} / {:.4g}, z {:.4g} / {:.4g} m^3/s; worst mass balance {:.2g}\n"
       "  {:<24} {}\n",
-      "coupled run", t.steps, clock.seconds(), t.volume_rates, t.solve, t.forces, t.remesh, e.time_step(), "inflow",
+      "coupled run", t.steps, clock.seconds(), t.volume_rates, t.solve, t.forces, t.remesh, e.time_step(),
+      fmt::format("drag rate {:.3g} 1/s, {} solves (every {} steps)", flow.drag_rate(), t.solves, flow.solve_interval()),
+      "inflow",
       f.face_inflow[0], f.face_inflow[1], f.face_inflow[2], f.face_inflow[3], f.face_inflow[4], f.face_inflow[5],
       flow.worst_mass_balance(), "time series", csv);
   if (injecting)

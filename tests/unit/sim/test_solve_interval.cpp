@@ -1,0 +1,55 @@
+// The automatic solve interval (coupling.solve_interval = 0): at each remesh the largest k <= 20
+// with lambda k dt <= 0.05, so that the drag relaxes the velocities by at most 5 % between two
+// solves; the engine's step is then bounded with the drag rate x k.
+#include "dem/engine.hpp"
+#include "particles/loose_cloud.hpp"
+#include "sim/coupled_flow.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace p2f;
+
+namespace {
+
+struct Choice {
+  std::int64_t k;
+  Real lambda, dt_free, engine_drag;
+};
+
+Choice automatic(Real viscosity) {
+  particles::PsdParams psd;
+  particles::LooseCloudParams cloud;
+  cloud.n = 400;
+  cloud.seed = 8;
+  const particles::Packing p = particles::make_loose_cloud(psd, cloud);
+  dem::DemParams dp;
+  dp.threads = 1;
+  dem::DemEngine e(p.spheres, p.box, {}, dp);
+  const Real dt_free = dp.time_step_safety * e.stable_time_step();  // no drag declared yet
+  pfv::FlowParams fp;
+  fp.viscosity = viscosity;
+  sim::CoupledFlow flow(fp, {}, {});
+  pfv::BoundaryConditions bc{};
+  bc[z_max] = {true, 0.0};
+  flow.set_conditions(bc);
+  flow.before_step(e);
+  return {flow.solve_interval(), flow.drag_rate(), dt_free, e.drag_rate()};
+}
+
+}  // namespace
+
+TEST_CASE("solve interval: automatic, from the drag rate and the drag-free step", "[sim][coupling]") {
+  const Choice water = automatic(1e-3);
+  INFO("water: k " << water.k << ", lambda dt " << water.lambda * water.dt_free);
+  CHECK(water.k > 1);
+  CHECK(water.k <= sim::CouplingParams::max_auto_solve_interval);
+  CHECK(water.lambda * water.k * water.dt_free <= sim::CouplingParams::auto_drag_per_solve);
+  if (water.k < sim::CouplingParams::max_auto_solve_interval)  // the largest such k
+    CHECK(water.lambda * (water.k + 1) * water.dt_free > sim::CouplingParams::auto_drag_per_solve);
+  CHECK(water.engine_drag == Approx(water.lambda * water.k).epsilon(1e-15));
+  const Choice viscous = automatic(0.5);
+  INFO("0.5 Pa s: lambda dt " << viscous.lambda * viscous.dt_free);
+  CHECK(viscous.lambda * viscous.dt_free > sim::CouplingParams::auto_drag_per_solve);
+  CHECK(viscous.k == 1);
+  CHECK(viscous.engine_drag == Approx(viscous.lambda).epsilon(1e-15));
+}
