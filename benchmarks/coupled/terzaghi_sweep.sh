@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Speed against accuracy of the coupled scheme on the Terzaghi case (config/oedometer.yaml):
+# each run changes one setting from the defaults (remesh tolerance, a fixed remesh interval,
+# the solve interval, the time-step safety factor) and records the coupled run's wall time and
+# its largest settlement and pore-pressure errors against Terzaghi's solution.
+#   benchmarks/coupled/terzaghi_sweep.sh            (about 25 minutes on 2 cores)
+# Environment: BUILD (default build), OUT (default benchmarks/results), CASES (a subset of the
+#   names below). Appends to $OUT/terzaghi_sweep.csv; plot: scripts/plot_terzaghi_sweep.py.
+set -euo pipefail
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+bin=${BUILD:-$root/build}/apps/pore2field/pore2field
+out=${OUT:-$root/benchmarks/results}
+csv=$out/terzaghi_sweep.csv
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+[ -s "$csv" ] || echo "case,setting,value,coupled_s,steps,dt,remeshes,solves,settlement_error,pressure_error,mass_balance" > "$csv"
+# name | setting | value | sed expression applied to config/oedometer.yaml
+cases=(
+  "default|default|-|"
+  "remesh_0.02|coupling.remesh_displacement|0.02|s/^  remesh_displacement:.*/  remesh_displacement: 0.02/"
+  "remesh_0.2|coupling.remesh_displacement|0.2|s/^  remesh_displacement:.*/  remesh_displacement: 0.2/"
+  "remesh_1|coupling.remesh_displacement|1|s/^  remesh_displacement:.*/  remesh_displacement: 1.0/"
+  "remesh_every_500|coupling.remesh_interval|500|s/^  remesh_displacement:.*/  remesh_displacement: 100\n  remesh_interval: 500/"
+  "solve_2|coupling.solve_interval|2|s/^  remesh_displacement:.*/&\n  solve_interval: 2/"
+  "solve_5|coupling.solve_interval|5|s/^  remesh_displacement:.*/&\n  solve_interval: 5/"
+  "safety_0.25|dem.time_step_safety|0.25|s/^flow:/dem:\n  time_step_safety: 0.25\n\nflow:/"
+  "safety_0.8|dem.time_step_safety|0.8|s/^flow:/dem:\n  time_step_safety: 0.8\n\nflow:/"
+)
+for c in "${cases[@]}"; do
+  IFS='|' read -r name setting value expr <<<"$c"
+  if [ -n "${CASES:-}" ] && ! grep -qw "$name" <<<"$CASES"; then continue; fi
+  yaml=$work/$name.yaml
+  sed -e "$expr" -e "s|^\(  directory:\).*|\1 $work/out_$name|" "$root/config/oedometer.yaml" > "$yaml"
+  echo "== $name" >&2
+  log=$work/$name.log
+  if ! "$bin" -q run "$yaml" > "$log" 2>&1; then
+    echo "$name failed:" >&2; tail -5 "$log" >&2
+    echo "$name,$setting,$value,,,,,,,," >> "$csv"
+    continue
+  fi
+  /usr/bin/python3 - "$log" "$name" "$setting" "$value" >> "$csv" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+run = re.search(r'coupled run\s+(\d+) coupled steps in ([\d.]+) s .*?(\d+) remeshes\), dt ([\d.e+-]+) s.*?(\d+) solves', text)
+err = re.search(r'settlement ([\d.]+) %, pore pressure ([\d.]+) %', text)
+mb = re.search(r'worst mass balance\s+([\d.e+-]+)', text)
+if not (run and err and mb):
+    sys.exit('cannot parse the report of ' + sys.argv[1] + ':\n' + text)
+steps, seconds, remeshes, dt, solves = run.groups()
+print(','.join([sys.argv[2], sys.argv[3], sys.argv[4], seconds, steps, dt, remeshes, solves,
+                str(float(err.group(1)) / 100), str(float(err.group(2)) / 100), mb.group(1)]))
+PY
+  tail -1 "$csv" >&2
+done
