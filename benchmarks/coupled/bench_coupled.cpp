@@ -10,7 +10,9 @@
 /// solve, forces, and the first mesh (triangulation + geometry + operators + analysis +
 /// factorisation + drag-rate estimate). Prints one CSV line (header with P2F_BENCH_HEADER=1):
 ///   n,threads,solve_interval,steps,cells,dry_ms,coupled_ms,dem_ms,volume_rates_ms,solve_ms,forces_ms,
-///   first_mesh_s,remeshes,ratio,dt_dry,dt_coupled,drag_rate
+///   first_mesh_s,remeshes,remesh_s,ratio,dt_dry,dt_coupled,drag_rate
+/// coupled_ms is a step between remeshes (remeshes during the timed steps are counted in
+/// remeshes and remesh_s, not in coupled_ms or ratio).
 
 #include "core/timer.hpp"
 #include "dem/engine.hpp"
@@ -72,19 +74,20 @@ int main(int argc, char** argv) {
     }
     dem_s += d.seconds();
   }
-  const double coupled_s = clock.seconds();
+  const sim::CouplingTimes& t = coupled.times();
+  const double remesh_s = t.remesh - before.remesh;  // remeshes during the timed steps
+  const double coupled_s = clock.seconds() - remesh_s;
   const pfv::FlowSolution& last = coupled.solution();
   fmt::print(stderr, "last solve: {}; assemble {:.3g} s, fluxes {:.3g} s\n", last.solver.summary(), last.assemble_s,
              last.flux_s);
-  const sim::CouplingTimes& t = coupled.times();
   if (std::getenv("P2F_BENCH_HEADER"))
     fmt::print("n,threads,solve_interval,steps,cells,dry_ms,coupled_ms,dem_ms,volume_rates_ms,solve_ms,forces_ms,first_mesh_s,"
-               "remeshes,ratio,dt_dry,dt_coupled,drag_rate\n");
+               "remeshes,remesh_s,ratio,dt_dry,dt_coupled,drag_rate\n");
   const double ms = 1e3 / static_cast<double>(steps);
-  fmt::print("{},{},{},{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{},{:.3g},{:.4g},{:.4g},{:.4g}\n",
+  fmt::print("{},{},{},{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{},{:.4g},{:.3g},{:.4g},{:.4g},{:.4g}\n",
              p.spheres.n(), threads, coupled.solve_interval(), steps, coupled.mesh().n_cells(), dry_s * ms, coupled_s * ms, dem_s * ms,
              (t.volume_rates - before.volume_rates) * ms, (t.solve - before.solve) * ms,
-             (t.forces - before.forces) * ms, first_mesh_s, t.remeshes - 1, coupled_s / dry_s, dry.time_step(),
+             (t.forces - before.forces) * ms, first_mesh_s, t.remeshes - before.remeshes, remesh_s, coupled_s / dry_s, dry.time_step(),
              wet.time_step(), coupled.drag_rate());
   return 0;
 }

@@ -21,7 +21,7 @@ bench=$build/benchmarks/coupled/bench_coupled
 sizes=("$@")
 [ ${#sizes[@]} -gt 0 ] || sizes=(5000 50000 200000)
 csv=$out/coupled.csv
-header="n,threads,solve_interval,steps,cells,dry_ms,coupled_ms,dem_ms,volume_rates_ms,solve_ms,forces_ms,first_mesh_s,remeshes,ratio,dt_dry,dt_coupled,drag_rate"
+header="n,threads,solve_interval,steps,cells,dry_ms,coupled_ms,dem_ms,volume_rates_ms,solve_ms,forces_ms,first_mesh_s,remeshes,remesh_s,ratio,dt_dry,dt_coupled,drag_rate"
 [ -s "$csv" ] || echo "$header" > "$csv"
 for n in "${sizes[@]}"; do
   packing=$packings/dem_mono_$n.txt

@@ -3,7 +3,9 @@
 coupled benchmark from the 100 000 one of benchmarks/dem: packing 200 000 spheres by DEM would
 take about an hour on 2 cores). The seam is where the two copies' x walls were: the spheres that
 touched them now touch each other's images, so the tiled packing is as dense and as stable as
-the original, with one plane of slightly looser contacts.
+the original, with one plane of looser contacts: the copy is shifted by the box length plus 1 %
+of the largest radius, so that the spheres that overlapped the walls (by ~1e-3 of their radius
+under 10 kPa) do not overlap their images (which would push the seam apart at the first steps).
 
     /usr/bin/python3 benchmarks/coupled/tile_packing.py in.txt out.txt
 """
@@ -23,7 +25,7 @@ for line in open(src):
     spheres.append(tuple(float(x) for x in w[:4]))
 if box is None:
     sys.exit(f"{src}: no '# box lox loy loz hix hiy hiz' line")
-length = box[3] - box[0]
+length = box[3] - box[0] + 0.01 * max(r for _, _, _, r in spheres)
 with open(dst, 'w') as out:
     out.write('# pore2field packing: one sphere per line, x y z r [m]\n')
     out.write('# box {!r} {!r} {!r} {!r} {!r} {!r}\n'.format(box[0], box[1], box[2], box[0] + 2 * length, box[4], box[5]))

@@ -34,6 +34,7 @@ void read_section(MapReader& r, sim::CouplingParams& p) {
   r.boolean("buoyancy", p.buoyancy);
   r.quantity("fluid_density", p.fluid_density, units::density, Positive{});
   r.integer("solve_interval", p.solve_interval, AtLeast{0});
+  r.integer("background_remesh", p.background_remesh, AtLeast{0});
   r.integer("drag_iterations", p.drag_iterations, AtLeast{1});
   r.finish();
   r.check([&] { p.validate(); });

@@ -74,7 +74,8 @@ void put_coupled_flow_state(const CoupledFlowState& s, io::CheckpointExtras& x) 
   x.reals["coupling.mesh_position"] = flatten(s.mesh_position);
   x.reals["coupling.mesh_radius"] = s.mesh_radius;
   x.reals["coupling.warm_start"] = s.warm_start;
-  x.integers["coupling.mesh_step"] = {s.mesh_step};
+  x.integers["coupling.mesh_step"] = {s.mesh_step, s.mesh_background ? 1 : 0};
+  x.reals["coupling.mesh_dt"] = {s.mesh_dt};
   x.reals["coupling.cell_pressure"] = f.cell_pressure;
   x.integers["coupling.isolated"] = std::vector<std::int64_t>(f.isolated.begin(), f.isolated.end());
   x.reals["coupling.throat_flux"] = f.throat_flux;
@@ -87,6 +88,12 @@ void put_coupled_flow_state(const CoupledFlowState& s, io::CheckpointExtras& x) 
   x.integers["coupling.last_solve_step"] = {s.last_solve_step};
   x.integers["coupling.solve_interval"] = {s.solve_interval};
   x.integers["coupling.counts"] = {c.steps, c.solves, c.remeshes, c.factorisations};
+  x.integers["coupling.pending"] = {s.has_pending ? 1 : 0, s.pending_step, s.pending_swap_step};
+  x.reals["coupling.pending_box"] = {s.pending_box.lo.x(), s.pending_box.lo.y(), s.pending_box.lo.z(),
+                                     s.pending_box.hi.x(), s.pending_box.hi.y(), s.pending_box.hi.z()};
+  x.reals["coupling.pending_position"] = flatten(s.pending_position);
+  x.reals["coupling.pending_radius"] = s.pending_radius;
+  x.reals["coupling.pending_dt"] = {s.pending_dt};
 }
 
 CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
@@ -97,7 +104,11 @@ CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
   s.mesh_position = unflatten(in.reals("coupling.mesh_position"), in, "coupling.mesh_position");
   s.mesh_radius = in.reals("coupling.mesh_radius", s.mesh_position.size());
   s.warm_start = in.reals("coupling.warm_start");
-  s.mesh_step = in.integer("coupling.mesh_step");
+  const std::vector<std::int64_t>& ms = in.integers("coupling.mesh_step");
+  if (ms.size() != 2) throw InputError(fmt::format("{}: /extras/integers/coupling.mesh_step (expected 2 values)", in.file()));
+  s.mesh_step = ms[0];
+  s.mesh_background = ms[1] != 0;
+  s.mesh_dt = in.real("coupling.mesh_dt");
   pfv::FlowSolution& f = s.solution;
   f.cell_pressure = in.reals("coupling.cell_pressure");
   const std::vector<std::int64_t>& iso = in.integers("coupling.isolated");
@@ -127,6 +138,16 @@ CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
   s.counts.solves = c[1];
   s.counts.remeshes = c[2];
   s.counts.factorisations = c[3];
+  const std::vector<std::int64_t>& pending = in.integers("coupling.pending");
+  if (pending.size() != 3) throw InputError(fmt::format("{}: /extras/integers/coupling.pending (expected 3 values)", in.file()));
+  s.has_pending = pending[0] != 0;
+  s.pending_step = pending[1];
+  s.pending_swap_step = pending[2];
+  const std::vector<double>& pb = in.reals("coupling.pending_box", 6);
+  s.pending_box = Box{Vec3(pb[0], pb[1], pb[2]), Vec3(pb[3], pb[4], pb[5])};
+  s.pending_position = unflatten(in.reals("coupling.pending_position"), in, "coupling.pending_position");
+  s.pending_radius = in.reals("coupling.pending_radius", s.pending_position.size());
+  s.pending_dt = in.real("coupling.pending_dt");
   return s;
 }
 

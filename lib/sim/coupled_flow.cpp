@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
 
 namespace p2f::sim {
@@ -24,6 +25,7 @@ void CouplingParams::validate() const {
   if (!(fluid_density > 0) || !std::isfinite(fluid_density)) throw bad("fluid_density", fluid_density, "must be > 0");
   if (drag_iterations < 1) throw bad("drag_iterations", drag_iterations, "must be >= 1");
   if (solve_interval < 0) throw bad("solve_interval", static_cast<double>(solve_interval), "must be >= 0");
+  if (background_remesh < 0) throw bad("background_remesh", static_cast<double>(background_remesh), "must be >= 0");
 }
 
 /// Everything built per mesh.
@@ -35,6 +37,12 @@ struct CoupledFlow::Mesh {
   pfv::VolumeRateOperator volumes;
   std::unique_ptr<pfv::PoreFlow> flow;
   std::int64_t step = 0;  // engine step of the mesh
+  // How it was prepared (a restart prepares it the same way, so that its factorisation, done
+  // by the drag estimate's solves, is the same to the last bit): the time step of the drag
+  // estimate and whether it ran in a background thread (BLAS may split its work differently
+  // there).
+  Real estimate_dt = 0.0;
+  bool background = false;
   Real min_radius = 0.0;  // smallest radius at the mesh (the remesh displacement's unit)
 };
 
@@ -88,12 +96,41 @@ std::unique_ptr<CoupledFlow::Mesh> CoupledFlow::build_mesh(particles::Packing pa
   return next;
 }
 
+CoupledFlow::Prepared CoupledFlow::prepare(particles::Packing packing, std::int64_t step, Real dt,
+                                           const pfv::BoundaryConditions& bc) const {
+  Stopwatch clock;
+  Prepared p;
+  p.mesh = build_mesh(std::move(packing), step);
+  p.mesh->estimate_dt = dt;
+  p.drag_rate = estimate_drag_rate(*p.mesh, dt, bc);
+  p.seconds = clock.seconds();
+  return p;
+}
+
 void CoupledFlow::remesh(dem::DemEngine& engine) {
   Stopwatch clock;
+  pending_ = {};  // a background build in flight is superseded
+  adopt(prepare(current_packing(engine), engine.step_count(), engine.time_step(), bc_), engine);
+  times_.remesh += clock.seconds();
+}
+
+particles::Packing CoupledFlow::current_packing(const dem::DemEngine& engine) {
   particles::Packing now;
   now.box = engine.walls().box;
   now.spheres = engine.particles();
-  std::unique_ptr<Mesh> next = build_mesh(std::move(now), engine.step_count());
+  return now;
+}
+
+void CoupledFlow::launch(particles::Packing packing, std::int64_t step, std::int64_t swap_step, Real dt) {
+  pending_source_ = PendingSource{packing.box, packing.spheres.position, packing.spheres.radius, step, swap_step, dt};
+  pending_ = std::async(std::launch::async, [this, packing = std::move(packing), step, dt, bc = bc_]() mutable {
+    Prepared p = prepare(std::move(packing), step, dt, bc);
+    p.mesh->background = true;
+    return p;
+  });
+}
+
+void CoupledFlow::adopt(Prepared next, dem::DemEngine& engine) {
   // A compressible fluid carries its pressures over: each new cell takes the mean of its
   // spheres' old pressures (a sphere's: the mean of its old cells').
   if (coupling_.bulk_modulus > 0 && mesh_ && !solution_.cell_pressure.empty()) {
@@ -106,11 +143,11 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
           sum[static_cast<std::size_t>(v)] += solution_.cell_pressure[k];
           ++count[static_cast<std::size_t>(v)];
         }
-    std::vector<Real> carried(next->mesh.n_cells(), 0.0);
-    for (std::size_t k = 0; k < next->mesh.n_cells(); ++k) {
+    std::vector<Real> carried(next.mesh->mesh.n_cells(), 0.0);
+    for (std::size_t k = 0; k < next.mesh->mesh.n_cells(); ++k) {
       Real s = 0;
       int c = 0;
-      for (triangulation::VertexRef v : next->mesh.cell_vertices[k])
+      for (triangulation::VertexRef v : next.mesh->mesh.cell_vertices[k])
         if (!triangulation::is_wall(v) && count[static_cast<std::size_t>(v)] > 0) {
           s += sum[static_cast<std::size_t>(v)] / count[static_cast<std::size_t>(v)];
           ++c;
@@ -119,12 +156,12 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
     }
     solution_.cell_pressure = std::move(carried);
   } else {
-    solution_.cell_pressure.assign(next->mesh.n_cells(), 0.0);
+    solution_.cell_pressure.assign(next.mesh->mesh.n_cells(), 0.0);
   }
-  mesh_ = std::move(next);
+  mesh_ = std::move(next.mesh);
   locate_sources();
   ++times_.remeshes;
-  drag_rate_ = estimate_drag_rate(engine);
+  drag_rate_ = next.drag_rate;
   solve_interval_ = coupling_.solve_interval;
   if (solve_interval_ == 0) {  // automatic: lambda k dt <= auto_drag_per_solve at the drag-free step
     engine.set_drag_rate(0.0);
@@ -144,11 +181,10 @@ void CoupledFlow::remesh(dem::DemEngine& engine) {
         "steps); lower dem.time_step or set it to 0 (automatic)",
         engine.params().time_step, stable, engine.critical_time_step(), drag_rate_, flow_.viscosity,
         solve_interval_));
-  times_.remesh += clock.seconds();
-  spdlog::debug("coupled flow: remesh at step {}: {} cells, {} pores, drag rate {:.4g} 1/s, solved every {} steps, "
-                "stable step {:.4g} s (contacts alone {:.4g} s), {:.3f} s",
-                engine.step_count(), mesh_->mesh.n_cells(), mesh_->flow->n_pores(), drag_rate_, solve_interval_, stable,
-                engine.critical_time_step(), clock.seconds());
+  spdlog::debug("coupled flow: mesh of step {} in use at step {}: {} cells, {} pores, built in {:.3f} s; drag rate "
+                "{:.4g} 1/s, solved every {} steps, stable step {:.4g} s (contacts alone {:.4g} s)",
+                mesh_->step, engine.step_count(), mesh_->mesh.n_cells(), mesh_->flow->n_pores(), next.seconds,
+                drag_rate_, solve_interval_, stable, engine.critical_time_step());
 }
 
 void CoupledFlow::set_sources(std::vector<PointSource> sources) {
@@ -188,6 +224,8 @@ CoupledFlowState CoupledFlow::state() const {
     st.mesh_position = mesh_->packing.spheres.position;
     st.mesh_radius = mesh_->packing.spheres.radius;
     st.mesh_step = mesh_->step;
+    st.mesh_dt = mesh_->estimate_dt;
+    st.mesh_background = mesh_->background;
     st.warm_start = mesh_->flow->warm_start();
   }
   st.solution = solution_;
@@ -198,6 +236,15 @@ CoupledFlowState CoupledFlow::state() const {
   st.last_solve_step = last_solve_step_;
   st.solve_interval = solve_interval_;
   st.counts = times_;
+  if (pending_.valid()) {
+    st.has_pending = true;
+    st.pending_box = pending_source_.box;
+    st.pending_position = pending_source_.position;
+    st.pending_radius = pending_source_.radius;
+    st.pending_step = pending_source_.step;
+    st.pending_swap_step = pending_source_.swap_step;
+    st.pending_dt = pending_source_.dt;
+  }
   st.counts.volume_rates = st.counts.solve = st.counts.forces = st.counts.remesh = 0.0;
   return st;
 }
@@ -214,7 +261,13 @@ void CoupledFlow::restore(const CoupledFlowState& st, const dem::DemEngine& engi
     then.spheres = engine.particles();
     then.spheres.position = st.mesh_position;
     then.spheres.radius = st.mesh_radius;
-    mesh_ = build_mesh(std::move(then), st.mesh_step);
+    if (st.mesh_background)
+      mesh_ = std::async(std::launch::async, [&] { return prepare(std::move(then), st.mesh_step, st.mesh_dt, bc_); })
+                  .get()
+                  .mesh;
+    else
+      mesh_ = prepare(std::move(then), st.mesh_step, st.mesh_dt, bc_).mesh;
+    mesh_->background = st.mesh_background;
     if (st.solution.cell_pressure.size() != mesh_->mesh.n_cells())
       throw RunError(fmt::format("coupled flow: the stored solution has {} cells, the rebuilt mesh {}",
                                  st.solution.cell_pressure.size(), mesh_->mesh.n_cells()));
@@ -227,16 +280,27 @@ void CoupledFlow::restore(const CoupledFlowState& st, const dem::DemEngine& engi
   last_solve_step_ = st.last_solve_step;
   solve_interval_ = st.solve_interval;
   times_ = st.counts;
+  pending_ = {};
+  if (st.has_pending) {
+    if (st.pending_position.size() != engine.particles().n() || st.pending_radius.size() != engine.particles().n())
+      throw RunError("coupled flow: the stored background remesh does not have the engine's spheres");
+    particles::Packing then;
+    then.box = st.pending_box;
+    then.spheres = engine.particles();
+    then.spheres.position = st.pending_position;
+    then.spheres.radius = st.pending_radius;
+    launch(std::move(then), st.pending_step, st.pending_swap_step, st.pending_dt);
+  }
   times_.remesh = clock.seconds();
 }
 
-Real CoupledFlow::estimate_drag_rate(const dem::DemEngine& engine) {
+Real CoupledFlow::estimate_drag_rate(Mesh& m, Real dt, const pfv::BoundaryConditions& bc) const {
   // Power iteration on v -> M^-1 C v: the fluid force of the pressures that velocities v
   // create, with homogeneous conditions (imposed pressures 0, no previous pressure).
-  const particles::ParticleSet& sp = engine.particles();
+  const particles::ParticleSet& sp = m.packing.spheres;
   const std::size_t n = sp.n();
   if (n == 0) return 0.0;
-  pfv::BoundaryConditions homogeneous = bc_;
+  pfv::BoundaryConditions homogeneous = bc;
   for (auto& f : homogeneous) f.pressure = 0.0;
   bool any = coupling_.bulk_modulus > 0;
   for (const auto& f : homogeneous) any |= f.imposed_pressure;
@@ -251,7 +315,7 @@ Real CoupledFlow::estimate_drag_rate(const dem::DemEngine& engine) {
     return std::sqrt(s);
   };
   const std::array<Real, n_walls> still{};
-  std::vector<Real> zero(mesh_->mesh.n_cells(), 0.0);
+  std::vector<Real> zero(m.mesh.n_cells(), 0.0);
   std::vector<Real> rates;
   std::vector<Vec3> f;
   std::array<Real, n_walls> wall_force{};
@@ -260,14 +324,14 @@ Real CoupledFlow::estimate_drag_rate(const dem::DemEngine& engine) {
     const Real norm = mass_norm(v);
     if (!(norm > 0)) return lambda;
     for (Vec3& x : v) x /= norm;
-    pfv::cell_volume_rates(mesh_->mesh, mesh_->volumes, v, still, rates);
+    pfv::cell_volume_rates(m.mesh, m.volumes, v, still, rates);
     pfv::TransientTerms terms;
     terms.volume_rate = rates;
     terms.bulk_modulus = coupling_.bulk_modulus;
-    terms.dt = engine.time_step();
+    terms.dt = dt;
     terms.previous_pressure = zero;
-    const pfv::FlowSolution s = mesh_->flow->solve(homogeneous, terms);
-    pfv::apply_force_operator(mesh_->forces, s.cell_pressure, f, wall_force);
+    const pfv::FlowSolution s = m.flow->solve(homogeneous, terms);
+    pfv::apply_force_operator(m.forces, s.cell_pressure, f, wall_force);
     for (std::size_t i = 0; i < n; ++i) v[i] = -f[i] / sp.mass[i];
     lambda = mass_norm(v);
   }
@@ -277,9 +341,21 @@ Real CoupledFlow::estimate_drag_rate(const dem::DemEngine& engine) {
 
 void CoupledFlow::before_step(dem::DemEngine& engine) {
   bool fresh = false;
-  if (remesh_due(engine)) {
-    remesh(engine);
-    fresh = true;
+  if (pending_.valid()) {
+    if (engine.step_count() >= pending_source_.swap_step) {  // put in place, waiting if not ready
+      Stopwatch clock;
+      adopt(pending_.get(), engine);
+      times_.remesh += clock.seconds();
+      fresh = true;
+    }
+  } else if (remesh_due(engine)) {
+    if (mesh_ && coupling_.background_remesh > 0) {
+      launch(current_packing(engine), engine.step_count(), engine.step_count() + coupling_.background_remesh,
+             engine.time_step());
+    } else {
+      remesh(engine);
+      fresh = true;
+    }
   }
   ++times_.steps;
   // Between solves the forces of the last one stay in the engine's external forces.

@@ -21,6 +21,7 @@
 #include "pfv/pore_flow.hpp"
 #include "pfv/volume_rates.hpp"
 
+#include <future>
 #include <memory>
 #include <optional>
 
@@ -52,6 +53,12 @@ struct CouplingParams {
   static constexpr std::int64_t max_auto_solve_interval = 20;
   /// Power iterations of the drag-rate estimate per remesh [-], >= 1.
   int drag_iterations = 12;
+  /// Steps a remesh may take in a background thread [-], >= 0: when a remesh is due, the new
+  /// mesh (triangulation, geometry, operators, factorisation, drag rate) is built from the
+  /// spheres of that step while the run goes on with the old one, and put in place exactly this
+  /// many steps later, waiting for it if needed, so that the results do not depend on the
+  /// machine's speed. 0: remesh in the foreground. Worth it when the DEM leaves a core free.
+  std::int64_t background_remesh = 0;
 
   void validate() const;
 };
@@ -79,6 +86,8 @@ struct CoupledFlowState {
   std::vector<Vec3> mesh_position;   ///< Per sphere, in the engine's order [m].
   std::vector<Real> mesh_radius;     ///< [m]
   std::int64_t mesh_step = 0;
+  Real mesh_dt = 0.0;                ///< Time step of the mesh's drag estimate [s].
+  bool mesh_background = false;      ///< The mesh was prepared in a background thread.
   pfv::FlowSolution solution;        ///< Without solver report and timings.
   std::vector<Real> warm_start;      ///< The pressure system's last unknowns (iterative solvers).
   Real drag_rate = 0.0;
@@ -86,12 +95,23 @@ struct CoupledFlowState {
   Real worst_mass_balance = 0.0;
   std::int64_t last_solve_step = -1;
   CouplingTimes counts;              ///< Counters carried on; the times restart from 0.
+  /// A background remesh in flight: the spheres and box it is built from, the step it was
+  /// started at, the step it is put in place at, and the time step of its drag estimate.
+  bool has_pending = false;
+  Box pending_box;
+  std::vector<Vec3> pending_position;
+  std::vector<Real> pending_radius;
+  std::int64_t pending_step = 0, pending_swap_step = 0;
+  Real pending_dt = 0.0;
 };
 
 class CoupledFlow {
  public:
   CoupledFlow(const pfv::FlowParams& flow, const CouplingParams& coupling, const linalg::SolverParams& solver);
+  /// Waits for a background remesh in flight.
   ~CoupledFlow();
+  CoupledFlow(const CoupledFlow&) = delete;  // a background remesh refers to this object
+  CoupledFlow& operator=(const CoupledFlow&) = delete;
 
   /// Pressure conditions on the faces from now on.
   void set_conditions(const pfv::BoundaryConditions& bc) {
@@ -117,8 +137,9 @@ class CoupledFlow {
   /// The state a checkpoint stores.
   CoupledFlowState state() const;
   /// Continues from `state` with the engine restored from the same checkpoint: rebuilds the
-  /// mesh from the stored spheres (not from the engine's current positions) and takes the
-  /// solution and counters as they were. The engine's drag rate is not touched (it is in the
+  /// mesh from the stored spheres (not from the engine's current positions), the way it was
+  /// built (foreground or background, the same drag-estimate solves), restarts a background
+  /// remesh that was in flight, and takes the solution and counters as they were. The engine's drag rate is not touched (it is in the
   /// engine's snapshot). RunError when the state does not fit the engine (sphere count) or the
   /// solution does not fit the rebuilt mesh.
   void restore(const CoupledFlowState& state, const dem::DemEngine& engine);
@@ -137,10 +158,29 @@ class CoupledFlow {
 
  private:
   struct Mesh;
+  /// A mesh ready to be put in place, with its drag rate.
+  struct Prepared {
+    std::unique_ptr<Mesh> mesh;
+    Real drag_rate = 0.0;
+    double seconds = 0.0;
+  };
+  struct PendingSource {
+    Box box;
+    std::vector<Vec3> position;
+    std::vector<Real> radius;
+    std::int64_t step = 0, swap_step = 0;
+    Real dt = 0.0;
+  };
   std::unique_ptr<Mesh> build_mesh(particles::Packing packing, std::int64_t step) const;
+  /// Builds a mesh and estimates its drag rate; touches no member (runs in the background).
+  Prepared prepare(particles::Packing packing, std::int64_t step, Real dt, const pfv::BoundaryConditions& bc) const;
+  void launch(particles::Packing packing, std::int64_t step, std::int64_t swap_step, Real dt);
+  /// Puts `next` in place: carries pressures, locates sources, sets the engine's drag rate.
+  void adopt(Prepared next, dem::DemEngine& engine);
+  static particles::Packing current_packing(const dem::DemEngine& engine);
   bool remesh_due(const dem::DemEngine& engine) const;
   void locate_sources();
-  Real estimate_drag_rate(const dem::DemEngine& engine);
+  Real estimate_drag_rate(Mesh& mesh, Real dt, const pfv::BoundaryConditions& bc) const;
 
   pfv::FlowParams flow_;
   CouplingParams coupling_;
@@ -149,6 +189,8 @@ class CoupledFlow {
   std::vector<PointSource> sources_;
   std::vector<std::size_t> source_cells_;
   std::unique_ptr<Mesh> mesh_;
+  std::future<Prepared> pending_;
+  PendingSource pending_source_;
   pfv::FlowSolution solution_;
   std::vector<Real> rates_;
   std::vector<Vec3> forces_;

@@ -137,14 +137,14 @@ case "$case_name" in
         -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.47/' -e 's/^\(    duration:\).*/\1 1 ms/' \
         -e 's/^output:/output:\n  checkpoint_interval: 300/' "$src"/config/injection.yaml > inj.yaml
     run_p2f 0 run inj.yaml
-    contains "stage inject: ok"
+    contains "stage point: ok"
     [ -s out/injection_checkpoint.h5 ] || fail "no checkpoint written: $(ls out)"
     run_p2f 0 info out/injection_checkpoint.h5
     contains "checkpoint"
-    run_p2f 0 run --restart out/injection_checkpoint.h5
-    contains "stage inject: ok"; contains "restarted"
-    grep -q "stage pack" <<<"$out" && fail "a restart repeated the earlier stages: $out"
-    cmp out/injection_inject.csv out/injection_restart_inject.csv \
+    run_p2f 0 run --restart out/injection_checkpoint.h5   # written in the last stage (point)
+    contains "stage point: ok"; contains "restarted"
+    grep -q "stage inject" <<<"$out" && fail "a restart repeated the earlier stages: $out"
+    cmp out/injection_point.csv out/injection_restart_point.csv \
       || fail "the restarted time series differs from the uninterrupted one"
     run_p2f 2 run
     contains "--restart"

@@ -89,7 +89,7 @@ Outcome run(const sim::RunSettings& in, const std::string& stem, const std::stri
 /// Runs `in` whole with a checkpoint interval that leaves one checkpoint in the last stage,
 /// restarts from it and compares.
 void check_restart(sim::RunSettings in, const std::string& last_stage, std::int64_t interval,
-                   bool between_solves = false) {
+                   bool between_solves = false, bool remesh_pending = false) {
   TempDir dir;
   in.output.directory = dir.path().string();
   in.output.checkpoint_interval = interval;
@@ -99,6 +99,12 @@ void check_restart(sim::RunSettings in, const std::string& last_stage, std::int6
   const sim::RestartPoint restart{checkpoint, io::read_checkpoint(checkpoint)};
   REQUIRE(restart.data.extras.strings.at("stage") == last_stage);
   REQUIRE(restart.data.snapshot.step_count > 0);
+  if (remesh_pending) {  // a background remesh is in flight at the checkpoint
+    const std::vector<std::int64_t>& p = restart.data.extras.integers.at("coupling.pending");
+    REQUIRE(p.at(0) == 1);
+    CHECK(p.at(1) < restart.data.snapshot.step_count);
+    CHECK(p.at(2) > restart.data.snapshot.step_count);
+  }
   if (between_solves) {  // the checkpoint's step holds the forces of an earlier solve
     const std::int64_t since = restart.data.snapshot.step_count - restart.data.extras.integers.at("coupling.last_solve_step")[0];
     INFO("steps since the last solve: " << since);
@@ -138,6 +144,22 @@ TEST_CASE("restart: a flow stage continues bit for bit (held forces, compressibl
   inject.record_interval = 7;
   in.stages.push_back(inject);
   check_restart(in, "inject", 302, true);
+}
+
+TEST_CASE("restart: a background remesh in flight at the checkpoint is rebuilt and put in place at the same step",
+          "[sim][restart]") {
+  TempDir dir;
+  sim::RunSettings in = settings(dir);
+  in.coupling.remesh_interval = 100;   // remeshes due at known steps of the stage
+  in.coupling.background_remesh = 40;  // each put in place 40 steps after it was due
+  sim::StageParams inject = stage("inject", sim::StageKind::flow);
+  inject.pressure[z_min].imposed_pressure = true;
+  inject.pressure[z_min].pressure = 2e3;
+  inject.pressure[z_max].imposed_pressure = true;
+  inject.duration = 5e-4;
+  inject.record_interval = 5;
+  in.stages.push_back(inject);
+  check_restart(in, "inject", 220, false, true);  // due at 200, in place at 240
 }
 
 TEST_CASE("restart: a consolidation continues bit for bit with its records and reference", "[sim][restart]") {
