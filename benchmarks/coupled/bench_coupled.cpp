@@ -11,8 +11,8 @@
 /// factorisation + drag-rate estimate). Prints one CSV line (header with P2F_BENCH_HEADER=1):
 ///   n,threads,solve_interval,steps,cells,dry_ms,coupled_ms,dem_ms,volume_rates_ms,solve_ms,forces_ms,
 ///   first_mesh_s,remeshes,remesh_s,ratio,dt_dry,dt_coupled,drag_rate
-/// coupled_ms is a step between remeshes (remeshes during the timed steps are counted in
-/// remeshes and remesh_s, not in coupled_ms or ratio).
+/// coupled_ms is a step between remeshes: the remesh tolerance is lifted for the timed steps
+/// (remeshes and remesh_s stay 0 but are reported).
 
 #include "core/timer.hpp"
 #include "dem/engine.hpp"
@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   if (argc > 4) flow.viscosity = std::stod(argv[4]);
   sim::CouplingParams cp;
   if (argc > 5) cp.solve_interval = std::stol(argv[5]);
+  // The cost between remeshes: no remesh during the timed steps (a remesh costs first_mesh_s;
+  // the 200 000 packing's seam relaxes by more than the default tolerance within 30 steps).
+  cp.remesh_displacement = 1e9;
   particles::Material material;
   material.friction_angle = 30.0 * std::numbers::pi / 180.0;
   dem::DemParams dp;

@@ -64,7 +64,8 @@ void apply_force_operator(const FluidForceOperator& op, std::span<const Real> p,
                           std::array<Real, n_walls>& wall_force) {
   const std::size_t n = op.n_spheres();
   sphere_force.resize(n);
-#pragma omp parallel for schedule(static)
+  // ~20 terms per sphere: threads only pay for themselves on large samples.
+#pragma omp parallel for schedule(static) if (n >= 10000)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero();
     for (auto e = op.first[i]; e < op.first[i + 1]; ++e) {

@@ -118,7 +118,9 @@ void cell_volume_rates(const triangulation::PoreMesh& mesh, const VolumeRateOper
                        std::vector<Real>& rate) {
   const std::size_t n = mesh.n_cells();
   rate.resize(n);
-#pragma omp parallel for schedule(static)
+  // A few flops per cell: threads only pay for themselves on large meshes (at 5 700 cells on a
+  // loaded 2-core machine they made this loop 10 x slower).
+#pragma omp parallel for schedule(static) if (n >= 50000)
   for (std::size_t k = 0; k < n; ++k) {
     Real r = 0.0;
     for (std::size_t i = 0; i < 4; ++i) {

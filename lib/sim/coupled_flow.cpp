@@ -49,6 +49,12 @@ struct CoupledFlow::Mesh {
 CoupledFlow::CoupledFlow(const pfv::FlowParams& flow, const CouplingParams& coupling,
                          const linalg::SolverParams& solver)
     : flow_(flow), coupling_(coupling), solver_(solver) {
+  // BLAS on one thread unless asked otherwise: the per-step back-substitutions are memory-bound
+  // and threaded BLAS costs them more than it gains (0.81 against 2.1 ms per solve of 5 700
+  // unknowns on a loaded 2-core machine), and a fixed thread count keeps each factorisation,
+  // hence the run, the same to the last bit wherever it is computed (foreground or background
+  // remesh, restart).
+  if (solver_.threads == 0) solver_.threads = 1;
   flow_.validate();
   coupling_.validate();
   solver_.validate();

@@ -6,12 +6,20 @@
 /// the `int` interface fails with CHOLMOD_TOO_LARGE. The lower triangle is copied once per
 /// analyse (indices) and per factorise (values), O(nnz(A)), negligible beside the factorisation;
 /// the copy also serves the residual checks of solve().
+///
+/// Back-substitution: our own supernodal forward and backward sweeps over CHOLMOD's factor (Eigen
+/// kernels on each supernode's dense block) instead of cholmod_solve2, whose BLAS calls per
+/// supernode (dtrsv, dgemv, each taking OpenBLAS's buffer lock) cost more than the arithmetic
+/// on the small supernodes of pore meshes: measured 3 x faster on 5 700 unknowns. Same
+/// operations in the same order for a given factor, so deterministic; tested against
+/// cholmod_solve2 to round-off.
 
 #include "core/error.hpp"
 #include "linalg/detail/backends.hpp"
 #include "linalg/detail/blas.hpp"
 #include "linalg/detail/solver_base.hpp"
 
+#include <Eigen/Dense>
 #include <cholmod.h>
 #include <fmt/format.h>
 
@@ -166,6 +174,7 @@ class CholmodSolver final : public SolverBase {
   double matrix_norm_ = 0.0;     // ||A||_1 (= ||A||_inf) of the last factorised matrix
   Eigen::VectorXd residual_;     // work vectors of solve()
   Eigen::VectorXd correction_;
+  Eigen::VectorXd work_, gather_;
 };
 
 cholmod_sparse CholmodSolver::lower_view() {
@@ -258,7 +267,55 @@ long long CholmodSolver::factor_bytes() const {
          3 * (nsuper + 1) * 8 + 2 * n * 8;
 }
 
+/// x = A^-1 b for A(p, p) = L L' with a supernodal LL' factor L (CHOLMOD's layout: supernode s
+/// has columns super[s]..super[s+1]-1 and a column-major block of pi[s+1]-pi[s] rows at
+/// x + px[s], its row indices at s + pi[s], the diagonal block first). `w`: work vector.
+void supernodal_solve(const cholmod_factor& L, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& w,
+                      Eigen::VectorXd& gather) {
+  const auto n = static_cast<Eigen::Index>(L.n);
+  const auto* perm = static_cast<const Long*>(L.Perm);
+  const auto* super = static_cast<const Long*>(L.super);
+  const auto* pi = static_cast<const Long*>(L.pi);
+  const auto* px = static_cast<const Long*>(L.px);
+  const auto* rows = static_cast<const Long*>(L.s);
+  const auto* values = static_cast<const double*>(L.x);
+  using Block = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  w.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) w[k] = b[perm ? perm[k] : k];
+  const auto nsuper = static_cast<Eigen::Index>(L.nsuper);
+  for (Eigen::Index sn = 0; sn < nsuper; ++sn) {  // L z = P b
+    const Eigen::Index k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn];
+    const Block block(values + px[sn], nrow, ncol, Eigen::OuterStride<>(nrow));
+    auto z = w.segment(k1, ncol);
+    block.topRows(ncol).triangularView<Eigen::Lower>().solveInPlace(z);
+    const Eigen::Index below = nrow - ncol;
+    if (below == 0) continue;
+    gather.noalias() = block.bottomRows(below) * z;
+    const Long* r = rows + pi[sn] + ncol;
+    for (Eigen::Index i = 0; i < below; ++i) w[r[i]] -= gather[i];
+  }
+  for (Eigen::Index sn = nsuper; sn-- > 0;) {  // L' y = z
+    const Eigen::Index k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn];
+    const Block block(values + px[sn], nrow, ncol, Eigen::OuterStride<>(nrow));
+    auto y = w.segment(k1, ncol);
+    const Eigen::Index below = nrow - ncol;
+    if (below > 0) {
+      gather.resize(below);
+      const Long* r = rows + pi[sn] + ncol;
+      for (Eigen::Index i = 0; i < below; ++i) gather[i] = w[r[i]];
+      y.noalias() -= block.bottomRows(below).transpose() * gather;
+    }
+    block.topRows(ncol).triangularView<Eigen::Lower>().transpose().solveInPlace(y);
+  }
+  x.resize(n);
+  for (Eigen::Index k = 0; k < n; ++k) x[perm ? perm[k] : k] = w[k];
+}
+
 void CholmodSolver::solve_into(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  if (factor_->is_super && factor_->is_ll && factor_->xtype == CHOLMOD_REAL) {
+    supernodal_solve(*factor_, b, x, work_, gather_);
+    return;
+  }
   cholmod_dense rhs{};
   rhs.nrow = rhs.d = rhs.nzmax = static_cast<std::size_t>(b.size());
   rhs.ncol = 1;

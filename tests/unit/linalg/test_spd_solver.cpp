@@ -218,3 +218,29 @@ TEST_CASE("linalg: threads sets the BLAS thread count CHOLMOD runs with", "[lina
     CHECK(backend_info().blas_threads == threads);
   }
 }
+
+TEST_CASE("linalg: the supernodal back-substitution is accurate without refinement", "[linalg]") {
+  // A 24^3 grid Laplacian (13 824 unknowns) has supernodes of many sizes; the plain forward and
+  // backward sweeps must reach round-off on their own (refinement would hide a sweep that is
+  // only roughly right): relative residual <= 1e-14 with 0 refinement steps.
+  const SparseMatrix A = grid_laplacian(24, 24, 24);
+  const Eigen::VectorXd exact = random_vector(A.rows(), 11);
+  const Eigen::VectorXd b = A * exact;
+  SolverParams p;
+  p.kind = SolverKind::cholmod;
+  p.max_refinement_steps = 0;
+  p.relative_tolerance = 1e-14;
+  auto solver = SpdSolver::create(p, A.rows());
+  REQUIRE(solver->compute(A).ok());
+  Eigen::VectorXd x;
+  REQUIRE(solver->solve(b, x).ok());
+  CHECK(solver->report().iterations == 0);
+  CHECK(relative_residual(A, b, x) <= 1e-14);
+  CHECK((x - exact).norm() / exact.norm() <= 1e-12);
+  // Several right-hand sides with the same factor (the coupled steps' pattern).
+  for (int seed = 1; seed <= 3; ++seed) {
+    const Eigen::VectorXd y = random_vector(A.rows(), 100 + seed);
+    REQUIRE(solver->solve(A * y, x).ok());
+    CHECK((x - y).norm() / y.norm() <= 1e-12);
+  }
+}
