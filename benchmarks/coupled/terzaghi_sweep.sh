@@ -5,7 +5,8 @@
 # its largest settlement and pore-pressure errors against Terzaghi's solution.
 #   benchmarks/coupled/terzaghi_sweep.sh            (about 25 minutes on 2 cores)
 # Environment: BUILD (default build), OUT (default benchmarks/results), CASES (a subset of the
-#   names below). Appends to $OUT/terzaghi_sweep.csv; plot: scripts/plot_terzaghi_sweep.py.
+#   names below), THREADS (dem.threads, default 1: the Yade comparison runs on one core).
+#   Appends to $OUT/terzaghi_sweep.csv; plot: scripts/plot_terzaghi_sweep.py.
 set -euo pipefail
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -15,23 +16,26 @@ csv=$out/terzaghi_sweep.csv
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 [ -s "$csv" ] || echo "case,setting,value,coupled_s,steps,dt,remeshes,solves,settlement_error,pressure_error,mass_balance" > "$csv"
-# name | setting | value | sed expression applied to config/oedometer.yaml
+# name | setting | value | sed expression on the coupling section | dem.time_step_safety
 cases=(
-  "default|default|-|"
-  "remesh_0.02|coupling.remesh_displacement|0.02|s/^  remesh_displacement:.*/  remesh_displacement: 0.02/"
-  "remesh_0.2|coupling.remesh_displacement|0.2|s/^  remesh_displacement:.*/  remesh_displacement: 0.2/"
-  "remesh_1|coupling.remesh_displacement|1|s/^  remesh_displacement:.*/  remesh_displacement: 1.0/"
-  "remesh_every_500|coupling.remesh_interval|500|s/^  remesh_displacement:.*/  remesh_displacement: 100\n  remesh_interval: 500/"
-  "solve_2|coupling.solve_interval|2|s/^  remesh_displacement:.*/&\n  solve_interval: 2/"
-  "solve_5|coupling.solve_interval|5|s/^  remesh_displacement:.*/&\n  solve_interval: 5/"
-  "safety_0.25|dem.time_step_safety|0.25|s/^flow:/dem:\n  time_step_safety: 0.25\n\nflow:/"
-  "safety_0.8|dem.time_step_safety|0.8|s/^flow:/dem:\n  time_step_safety: 0.8\n\nflow:/"
+  "default|default|-||0.5"
+  "remesh_0.02|coupling.remesh_displacement|0.02|s/^  remesh_displacement:.*/  remesh_displacement: 0.02/|0.5"
+  "remesh_0.2|coupling.remesh_displacement|0.2|s/^  remesh_displacement:.*/  remesh_displacement: 0.2/|0.5"
+  "remesh_1|coupling.remesh_displacement|1|s/^  remesh_displacement:.*/  remesh_displacement: 1.0/|0.5"
+  "remesh_every_500|coupling.remesh_interval|500|s/^  remesh_displacement:.*/  remesh_displacement: 100\n  remesh_interval: 500/|0.5"
+  "solve_2|coupling.solve_interval|2|s/^  remesh_displacement:.*/&\n  solve_interval: 2/|0.5"
+  "solve_5|coupling.solve_interval|5|s/^  remesh_displacement:.*/&\n  solve_interval: 5/|0.5"
+  "safety_0.25|dem.time_step_safety|0.25||0.25"
+  "safety_0.7|dem.time_step_safety|0.7||0.7"
+  "safety_0.8|dem.time_step_safety|0.8||0.8"
+  "safety_0.9|dem.time_step_safety|0.9||0.9"
 )
 for c in "${cases[@]}"; do
-  IFS='|' read -r name setting value expr <<<"$c"
+  IFS='|' read -r name setting value expr safety <<<"$c"
   if [ -n "${CASES:-}" ] && ! grep -qw "$name" <<<"$CASES"; then continue; fi
   yaml=$work/$name.yaml
-  sed -e "$expr" -e "s|^\(  directory:\).*|\1 $work/out_$name|" "$root/config/oedometer.yaml" > "$yaml"
+  sed -e "${expr:-s/^//}" -e "s|^\(  directory:\).*|\1 $work/out_$name|" \
+      -e "s/^flow:/dem:\n  threads: ${THREADS:-1}\n  time_step_safety: $safety\n\nflow:/" "$root/config/oedometer.yaml" > "$yaml"
   echo "== $name" >&2
   log=$work/$name.log
   if ! "$bin" -q run "$yaml" > "$log" 2>&1; then

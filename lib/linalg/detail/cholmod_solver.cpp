@@ -342,15 +342,25 @@ constexpr double direct_acceptable_residual = 1e-8;
 /// is large because b is small against A x (sources whose pressure field is dominated by its
 /// smoothest, least damped modes).
 constexpr double direct_acceptable_backward_error = 1e-12;
+/// Backward error below which refinement is not tried: 4 eps.
+constexpr double refinement_floor = 4 * std::numeric_limits<double>::epsilon();
 
 SolveOutcome CholmodSolver::solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   set_blas_threads(params().threads);
   solve_into(b, x);
   SolveOutcome out;
   out.relative_residual = relative_residual(b, x);
-  // Iterative refinement x <- x + A^-1 (b - A x) with the same factor, kept while it helps.
+  // Normwise backward error of x (residual_ holds b - A x).
+  auto backward_error = [&](const Eigen::VectorXd& sol) {
+    return residual_.lpNorm<Eigen::Infinity>() /
+           (matrix_norm_ * sol.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>());
+  };
+  // Iterative refinement x <- x + A^-1 (b - A x) with the same factor, kept while it helps;
+  // not tried when x is already backward stable to a few units of round-off (refinement in the
+  // same precision cannot do better, and the coupled right-hand sides, small against A x, would
+  // otherwise pay two more solves each: 3 x the cost of a step's solve).
   while (out.relative_residual > params().relative_tolerance &&
-         out.iterations < params().max_refinement_steps) {
+         out.iterations < params().max_refinement_steps && backward_error(x) > refinement_floor) {
     solve_into(residual_, correction_);
     correction_ += x;
     const double refined = relative_residual(b, correction_);
@@ -364,8 +374,7 @@ SolveOutcome CholmodSolver::solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd
   // unusable and the solve fails.
   if (out.relative_residual <= std::max(params().relative_tolerance, direct_acceptable_residual)) return out;
   relative_residual(b, x);  // residual_ of the kept x (the loop may have left a rejected one's)
-  const double backward = residual_.lpNorm<Eigen::Infinity>() /
-                          (matrix_norm_ * x.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>());
+  const double backward = backward_error(x);
   if (backward <= direct_acceptable_backward_error) return out;
   out.status = Status::failure(
       StatusCode::not_converged,

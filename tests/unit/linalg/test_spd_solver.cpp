@@ -244,3 +244,22 @@ TEST_CASE("linalg: the supernodal back-substitution is accurate without refineme
     CHECK((x - y).norm() / y.norm() <= 1e-12);
   }
 }
+
+TEST_CASE("linalg: a backward-stable direct solve is not refined", "[linalg]") {
+  // Below a normwise backward error of 4 eps refinement in the same precision cannot help, so
+  // even an unreachable tolerance costs no extra solve (the coupled steps' right-hand sides,
+  // small against A x, would otherwise pay two more solves each).
+  const SparseMatrix A = grid_laplacian(20, 20, 20);
+  const Eigen::VectorXd b = A * random_vector(A.rows(), 5);
+  SolverParams p;
+  p.kind = SolverKind::cholmod;
+  p.relative_tolerance = 1e-17;  // unreachable
+  auto solver = SpdSolver::create(p, A.rows());
+  REQUIRE(solver->compute(A).ok());
+  Eigen::VectorXd x;
+  const Status s = solver->solve(b, x);
+  INFO(solver->report().summary());
+  REQUIRE(s.ok());  // accepted: below 1e-8 (documented)
+  CHECK(solver->report().iterations == 0);
+  CHECK(relative_residual(A, b, x) <= 1e-14);
+}
