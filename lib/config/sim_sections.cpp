@@ -97,6 +97,18 @@ void read_stage(MapReader& r, sim::StageParams& p) {
     r.integer("record_interval", p.record_interval, AtLeast{1});
     r.integer("output_interval", p.output_interval, AtLeast{0});
   }
+  if (p.kind == sim::StageKind::flow && r.has("flux")) {
+    MapReader flux = r.section("flux");
+    for (int w = 0; w < n_walls; ++w) {
+      if (!flux.has(wall_name(w))) continue;
+      flux.quantity(wall_name(w), p.flux[static_cast<std::size_t>(w)], units::flow_rate);
+      if (p.pressure[static_cast<std::size_t>(w)].imposed_pressure)
+        throw input_error(flux.location(), flux.path() + "." + std::string(wall_name(w)),
+                          fmt::format("{}", p.flux[static_cast<std::size_t>(w)]),
+                          "the face also has a pressure (stages.<name>.pressure): impose one or the other");
+    }
+    flux.finish();
+  }
   if (p.kind == sim::StageKind::flow && r.has("injection")) {
     MapReader inj = r.section("injection");
     inj.vec3("position", p.injection_position, InRange{0.0, 1.0});

@@ -202,6 +202,19 @@ void CoupledFlow::set_sources(std::vector<PointSource> sources) {
   last_solve_step_ = -1;  // solved anew at the next update
 }
 
+void CoupledFlow::set_face_flows(const std::array<Real, n_walls>& inflow) {
+  for (int w = 0; w < n_walls; ++w) {
+    const Real q = inflow[static_cast<std::size_t>(w)];
+    if (!std::isfinite(q)) throw RunError(fmt::format("coupled flow: the flow through {} is not finite", wall_name(w)));
+    if (q != 0 && bc_[static_cast<std::size_t>(w)].imposed_pressure)
+      throw RunError(fmt::format("coupled flow: face {} has both an imposed pressure and an imposed flow",
+                                 wall_name(w)));
+  }
+  face_flow_ = inflow;
+  locate_sources();
+  last_solve_step_ = -1;
+}
+
 Real CoupledFlow::source_rate() const {
   Real total = 0;
   for (const PointSource& q : sources_) total += q.rate;
@@ -210,7 +223,16 @@ Real CoupledFlow::source_rate() const {
 
 void CoupledFlow::locate_sources() {
   source_cells_.clear();
+  face_flow_cells_.clear();
   if (!mesh_) return;
+  std::array<Real, n_walls> footprint{};
+  for (const pfv::FluidForceOperator::WallTerm& t : mesh_->forces.wall_terms)
+    footprint[static_cast<std::size_t>(t.wall)] += t.area;
+  for (const pfv::FluidForceOperator::WallTerm& t : mesh_->forces.wall_terms) {
+    const auto w = static_cast<std::size_t>(t.wall);
+    if (face_flow_[w] != 0 && footprint[w] > 0)
+      face_flow_cells_.emplace_back(static_cast<std::size_t>(t.cell), face_flow_[w] * t.area / footprint[w]);
+  }
   const std::vector<Vec3>& centre = mesh_->geometry.power_centre;
   if (!sources_.empty() && centre.empty()) throw RunError("coupled flow: a point source in a mesh without cells");
   for (const PointSource& q : sources_) {
@@ -371,6 +393,7 @@ void CoupledFlow::before_step(dem::DemEngine& engine) {
   Stopwatch clock;
   pfv::cell_volume_rates(mesh_->mesh, mesh_->volumes, sp.velocity, engine.walls().velocity, rates_);
   for (std::size_t i = 0; i < sources_.size(); ++i) rates_[source_cells_[i]] -= sources_[i].rate;
+  for (const auto& [cell, q] : face_flow_cells_) rates_[cell] -= q;
   times_.volume_rates += clock.seconds();
   clock.restart();
   pfv::TransientTerms terms;
@@ -380,6 +403,12 @@ void CoupledFlow::before_step(dem::DemEngine& engine) {
   const std::vector<Real> previous = coupling_.bulk_modulus > 0 ? solution_.cell_pressure : std::vector<Real>{};
   terms.previous_pressure = previous;
   solution_ = mesh_->flow->solve(bc_, terms);
+  for (int w = 0; w < n_walls; ++w)  // the imposed face flows: reported as such, not as sources
+    if (const Real q = face_flow_[static_cast<std::size_t>(w)]; q != 0) {
+      solution_.face_inflow[static_cast<std::size_t>(w)] += q;
+      solution_.net_inflow += q;
+      solution_.volume_rate += q;
+    }
   if (solution_.refactorised) ++times_.factorisations;
   worst_mass_balance_ = std::max(worst_mass_balance_, solution_.mass_balance_error);
   times_.solve += clock.seconds();

@@ -119,6 +119,13 @@ class CoupledFlow {
     last_solve_step_ = -1;  // solved anew at the next update
   }
   const pfv::BoundaryConditions& conditions() const { return bc_; }
+  /// Imposed flows into the sample through faces from now on [m^3/s] (0: none), spread over
+  /// the pores on the face by their footprint on it; a face cannot have both a flow and a
+  /// pressure (RunError). The solutions then report them in face_inflow, and their volume_rate
+  /// is the pores' own.
+  void set_face_flows(const std::array<Real, n_walls>& inflow);
+  /// The cells the face flows enter, each with its rate [m^3/s] (its share of its face's flow).
+  const std::vector<std::pair<std::size_t, Real>>& face_flow_cells() const { return face_flow_cells_; }
   /// Point sources from now on (located on the current mesh and at each remesh).
   void set_sources(std::vector<PointSource> sources);
   /// Cell of the current mesh that each source feeds.
@@ -179,7 +186,7 @@ class CoupledFlow {
   void adopt(Prepared next, dem::DemEngine& engine);
   static particles::Packing current_packing(const dem::DemEngine& engine);
   bool remesh_due(const dem::DemEngine& engine) const;
-  void locate_sources();
+  void locate_sources();  // point sources and face flows on the current mesh
   Real estimate_drag_rate(Mesh& mesh, Real dt, const pfv::BoundaryConditions& bc) const;
 
   pfv::FlowParams flow_;
@@ -188,6 +195,8 @@ class CoupledFlow {
   pfv::BoundaryConditions bc_{};
   std::vector<PointSource> sources_;
   std::vector<std::size_t> source_cells_;
+  std::array<Real, n_walls> face_flow_{};
+  std::vector<std::pair<std::size_t, Real>> face_flow_cells_;  // (cell, rate) of the face flows
   std::unique_ptr<Mesh> mesh_;
   std::future<Prepared> pending_;
   PendingSource pending_source_;

@@ -227,6 +227,7 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
     source = Vec3(q[0], q[1], q[2]);
   }
   if (injecting) flow.set_sources({PointSource{source, st.injection_rate}});
+  flow.set_face_flows(st.flux);
   const std::size_t n_columns = 1 + 2 * n_walls + (injecting ? 2 : 0);
   std::vector<std::vector<Real>> rows;
   Real t0 = e.time();

@@ -51,6 +51,8 @@ struct StageParams {
   dem::WallParams walls;
   /// consolidation, flow: faces with an imposed pressure (YAML `pressure.<face>`); others no flux.
   pfv::BoundaryConditions pressure{};
+  /// flow: imposed flows into the sample through faces (YAML `flux.<face>`) [m^3/s]; 0: none.
+  std::array<Real, n_walls> flux{};
   /// flow: a point source (YAML `injection: {position, rate}`): position as fractions of the
   /// box at the stage's start (0..1 per axis; [0.5, 0.5, 0.5] is the centre) and volume rate
   /// [m^3/s]; rate 0: none.

@@ -270,3 +270,26 @@ TEST_CASE("config: stage errors name the stage, key and rule", "[config][stages]
   CHECK_THAT(error_of("stages:\n  s:\n    walls:\n      z_top: {mode: stress}\n"),
              Catch::Contains("stages.s.walls.z_top (unknown key"));
 }
+
+TEST_CASE("config: flow stages read face flows and a point injection, and refuse a face with both",
+          "[config][stages]") {
+  const Scenario s = parse_scenario(
+      "stages:\n  wet:\n    kind: flow\n    duration: 1 ms\n    pressure:\n      z_max: 0 Pa\n"
+      "    flux:\n      z_min: 2e-9 m^3/s\n    injection: {position: [0.5, 0.25, 0.75], rate: 1e-8 m^3/s}\n",
+      "case.yaml");
+  REQUIRE(s.stages.size() == 1);
+  CHECK(s.stages[0].flux[p2f::z_min] == 2e-9);
+  CHECK(s.stages[0].flux[p2f::z_max] == 0.0);
+  CHECK(s.stages[0].injection_rate == 1e-8);
+  CHECK(s.stages[0].injection_position == p2f::Vec3(0.5, 0.25, 0.75));
+  const Scenario again = parse_scenario(s.resolved_yaml, "<resolved>");
+  CHECK(again.stages[0].flux[p2f::z_min] == 2e-9);
+  CHECK(again.stages[0].injection_rate == 1e-8);
+  CHECK_THAT(error_of("stages:\n  wet:\n    kind: flow\n    duration: 1 ms\n    pressure:\n      z_min: 1 kPa\n"
+                      "    flux:\n      z_min: 1e-9\n"),
+             Catch::Contains("stages.wet.flux.z_min = 1e-09 (the face also has a pressure"));
+  CHECK_THAT(error_of("stages:\n  wet:\n    kind: flow\n    duration: 1 ms\n    injection: {position: [0.5, 2, 0.5], rate: 1}\n"),
+             Catch::Contains("stages.wet.injection.position"));
+  CHECK_THAT(error_of("stages:\n  wet:\n    kind: flow\n    duration: 1 ms\n    injection: {rate: 0}\n"),
+             Catch::Contains("stages.wet.injection.rate = 0 (an injection needs a nonzero rate)"));
+}

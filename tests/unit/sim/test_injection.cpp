@@ -4,6 +4,7 @@
 // discrete maximum principle), and it follows the source when the source moves.
 #include "dem/engine.hpp"
 #include "particles/loose_cloud.hpp"
+#include "pfv/permeability.hpp"
 #include "sim/coupled_flow.hpp"
 
 #include <catch2/catch.hpp>
@@ -89,4 +90,44 @@ TEST_CASE("injection: a point source drains through the faces, peaks at its pore
 TEST_CASE("injection: a source with a non-finite rate is refused", "[sim][injection]") {
   sim::CoupledFlow flow({}, {}, {});
   CHECK_THROWS_AS(flow.set_sources({sim::PointSource{Vec3::Zero(), std::nan("")}}), RunError);
+}
+
+TEST_CASE("injection: a permeameter by imposed flux gives the permeameter's K", "[sim][injection]") {
+  // Q into z_min, z_max drained: everything leaves through z_max, and K from Darcy with the
+  // inlet's mean pressure (weighted by the footprints the flow is spread by) agrees with the
+  // steady permeameter's K by imposed pressures on the same sample. Not exactly: the two
+  // conditions differ at the inlet (uniform flux against uniform pressure), a boundary layer of
+  // a pore or two; 10 % allowed on this 10-bead-thick sample.
+  dem::DemEngine e = resting_sample();
+  pfv::FlowParams fp;
+  sim::CoupledFlow flow(fp, {}, {});
+  pfv::BoundaryConditions bc{};
+  bc[z_max] = {true, 0.0};
+  flow.set_conditions(bc);
+  const Real Q = 1e-9;
+  std::array<Real, n_walls> in{};
+  in[z_min] = Q;
+  flow.set_face_flows(in);
+  flow.before_step(e);
+  const pfv::FlowSolution& s = flow.solution();
+  CHECK(s.face_inflow[z_min] == Q);
+  CHECK(-s.face_inflow[z_max] == Approx(Q).epsilon(1e-12));
+  CHECK(s.mass_balance_error < 1e-12);
+  Real weighted = 0, total = 0;
+  for (const auto& [cell, q] : flow.face_flow_cells()) weighted += q * s.cell_pressure[cell], total += q;
+  CHECK(total == Approx(Q).epsilon(1e-12));
+  const Box& box = e.walls().box;
+  const Real area = box.size().x() * box.size().y(), length = box.size().z();
+  const Real K_flux = Q * fp.viscosity * length / (area * (weighted / total));
+  particles::Packing now;
+  now.box = box;
+  now.spheres = e.particles();
+  pfv::PermeameterParams pp;
+  pp.axes = {2};
+  const Real K = pfv::measure_permeability(now, fp, pp, {}).axes[0].K;
+  INFO("K by flux " << K_flux << ", by pressure " << K);
+  CHECK(K_flux == Approx(K).epsilon(0.10));
+  // A face cannot have both.
+  in[z_max] = Q;
+  CHECK_THROWS_AS(flow.set_face_flows(in), RunError);
 }

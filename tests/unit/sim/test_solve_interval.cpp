@@ -53,3 +53,41 @@ TEST_CASE("solve interval: automatic, from the drag rate and the drag-free step"
   CHECK(viscous.k == 1);
   CHECK(viscous.engine_drag == Approx(viscous.lambda).epsilon(1e-15));
 }
+
+TEST_CASE("coupled step: a fixed step above the coupled stable step is refused with both numbers",
+          "[sim][coupling]") {
+  particles::PsdParams psd;
+  particles::LooseCloudParams cloud;
+  cloud.n = 400;
+  cloud.seed = 8;
+  const particles::Packing p = particles::make_loose_cloud(psd, cloud);
+  dem::DemParams dp;
+  dp.threads = 1;
+  dem::DemEngine probe(p.spheres, p.box, {}, dp);
+  // Stable for the contacts alone (the dry run would take it), not with a viscous fluid's drag.
+  dp.time_step = 0.9 * probe.critical_time_step();
+  dem::DemEngine e(p.spheres, p.box, {}, dp);
+  pfv::FlowParams fp;
+  fp.viscosity = 0.5;
+  sim::CouplingParams cp;
+  cp.solve_interval = 1;
+  sim::CoupledFlow flow(fp, cp, {});
+  pfv::BoundaryConditions bc{};
+  bc[z_max] = {true, 0.0};
+  flow.set_conditions(bc);
+  try {
+    flow.before_step(e);
+    FAIL("dem.time_step above the coupled stable step was accepted");
+  } catch (const RunError& err) {
+    const std::string m = err.what();
+    CHECK_THAT(m, Catch::Contains("exceeds the coupled stable step"));
+    CHECK_THAT(m, Catch::Contains("dem.time_step"));
+    CHECK_THAT(m, Catch::Contains("drag rate"));
+  }
+  // The same step in water is accepted (its drag is weak).
+  fp.viscosity = 1e-3;
+  sim::CoupledFlow water(fp, cp, {});
+  water.set_conditions(bc);
+  dem::DemEngine w(p.spheres, p.box, {}, dp);
+  CHECK_NOTHROW(water.before_step(w));
+}
