@@ -423,8 +423,10 @@ std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadat
     reports.push_back(rep);
     if (!rep.status.ok()) break;
   }
-  if (s.packing_changed && s.engine)
+  if (s.packing_changed && s.engine) {  // the final state, in both forms
     io::write_packing(output_path(in.output, "_packing.h5"), s.current(), metadata, {});
+    if (in.output.write_text) io::write_packing_text(output_path(in.output, "_packing.txt"), s.current());
+  }
   out.finish();
   return reports;
 }

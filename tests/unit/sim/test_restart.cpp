@@ -216,3 +216,20 @@ TEST_CASE("restart: checkpoint_interval 0 writes no checkpoint", "[sim][restart]
   run(in, "run", "");
   CHECK_FALSE(std::filesystem::exists(dir.file("run_checkpoint.h5")));
 }
+
+TEST_CASE("stages: the packing text file holds the same final state as the packing file", "[sim]") {
+  TempDir dir;
+  sim::RunSettings in = settings(dir);
+  in.output.write_text = true;
+  sim::StageParams s = stage("settle", sim::StageKind::settle);
+  s.walls.faces[z_max].target_stress = 30e3;
+  in.stages.push_back(s);
+  const Outcome o = run(in, "run", "");
+  const particles::Packing text = io::read_packing_any(dir.file("run_packing.txt"));
+  REQUIRE(text.spheres.n() == o.packing.spheres.n());
+  Real worst = 0;
+  for (std::size_t i = 0; i < text.spheres.n(); ++i)
+    worst = std::max(worst, (text.spheres.position[i] - o.packing.spheres.position[i]).norm());
+  CHECK(worst <= 1e-15);  // text with 17 significant digits: the same doubles
+  CHECK(text.box.hi.z() == o.packing.box.hi.z());
+}
