@@ -1,5 +1,6 @@
 #include "sim/stages.hpp"
 
+#include "core/box_faces.hpp"
 #include "core/progress.hpp"
 #include "core/timer.hpp"
 #include "dem/engine.hpp"
@@ -228,7 +229,7 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
   }
   if (injecting) flow.set_sources({PointSource{source, st.injection_rate}});
   flow.set_face_flows(st.flux);
-  const std::size_t n_columns = 1 + 2 * n_walls + (injecting ? 2 : 0);
+  const std::size_t n_columns = 1 + 3 * n_walls + (injecting ? 2 : 0);
   std::vector<std::vector<Real>> rows;
   Real t0 = e.time();
   std::int64_t n = 0;
@@ -265,6 +266,7 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
       std::vector<Real> row{e.time() - t0};
       for (Real q : flow.solution().face_inflow) row.push_back(q);
       for (int w = 0; w < n_walls; ++w) row.push_back(e.walls().stress(w));
+      for (int w = 0; w < n_walls; ++w) row.push_back(wall_coordinate(w, e.walls().box));
       if (injecting) {
         row.push_back(flow.source_rate());
         row.push_back(flow.solution().cell_pressure[flow.source_cells()[0]]);
@@ -282,6 +284,7 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
   std::vector<std::string> cols{"time"};
   for (int w = 0; w < n_walls; ++w) cols.push_back(std::string("inflow_") + std::string(wall_name(w)));
   for (int w = 0; w < n_walls; ++w) cols.push_back(std::string("stress_") + std::string(wall_name(w)));
+  for (int w = 0; w < n_walls; ++w) cols.push_back(std::string("position_") + std::string(wall_name(w)));
   if (injecting) {
     cols.push_back("injection_rate");
     cols.push_back("injection_pressure");
