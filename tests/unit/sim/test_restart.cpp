@@ -51,6 +51,17 @@ sim::StageParams stage(std::string name, sim::StageKind kind) {
   return s;
 }
 
+sim::RunSettings settings(const TempDir& dir);
+
+/// The loaded sample settled under a new load on the top wall (a few thousand steps).
+sim::RunSettings settle_settings(const TempDir& dir) {
+  sim::RunSettings in = settings(dir);
+  sim::StageParams s = stage("settle", sim::StageKind::settle);
+  s.walls.faces[z_max].target_stress = 30e3;
+  in.stages.push_back(s);
+  return in;
+}
+
 sim::RunSettings settings(const TempDir& dir) {
   sim::RunSettings in;
   in.dem.threads = 1;
@@ -177,20 +188,14 @@ TEST_CASE("restart: a consolidation continues bit for bit with its records and r
 
 TEST_CASE("restart: a settle stage continues bit for bit", "[sim][restart]") {
   TempDir dir;
-  sim::RunSettings in = settings(dir);
-  sim::StageParams s = stage("settle", sim::StageKind::settle);
-  s.walls.faces[z_max].target_stress = 30e3;  // a new load: a few thousand steps to settle
-  in.stages.push_back(s);
+  sim::RunSettings in = settle_settings(dir);
   check_restart(in, "settle", 150);  // not a multiple of the check interval (200): crossed, not hit
 }
 
 TEST_CASE("restart: a checkpoint of another scenario is refused, naming the file and the stages", "[sim][restart]") {
   TempDir dir;
-  sim::RunSettings in = settings(dir);
+  sim::RunSettings in = settle_settings(dir);
   in.output.checkpoint_interval = 100;
-  sim::StageParams s = stage("settle", sim::StageKind::settle);
-  s.walls.faces[z_max].target_stress = 30e3;
-  in.stages.push_back(s);
   run(in, "run", "");
   const std::string checkpoint = dir.file("run_checkpoint.h5");
   const sim::RestartPoint restart{checkpoint, io::read_checkpoint(checkpoint)};
@@ -208,22 +213,16 @@ TEST_CASE("restart: a checkpoint of another scenario is refused, naming the file
 
 TEST_CASE("restart: checkpoint_interval 0 writes no checkpoint", "[sim][restart]") {
   TempDir dir;
-  sim::RunSettings in = settings(dir);
+  sim::RunSettings in = settle_settings(dir);
   in.output.checkpoint_interval = 0;
-  sim::StageParams s = stage("settle", sim::StageKind::settle);
-  s.walls.faces[z_max].target_stress = 30e3;
-  in.stages.push_back(s);
   run(in, "run", "");
   CHECK_FALSE(std::filesystem::exists(dir.file("run_checkpoint.h5")));
 }
 
 TEST_CASE("stages: the packing text file holds the same final state as the packing file", "[sim]") {
   TempDir dir;
-  sim::RunSettings in = settings(dir);
+  sim::RunSettings in = settle_settings(dir);
   in.output.write_text = true;
-  sim::StageParams s = stage("settle", sim::StageKind::settle);
-  s.walls.faces[z_max].target_stress = 30e3;
-  in.stages.push_back(s);
   const Outcome o = run(in, "run", "");
   const particles::Packing text = io::read_packing_any(dir.file("run_packing.txt"));
   REQUIRE(text.spheres.n() == o.packing.spheres.n());

@@ -16,12 +16,17 @@ struct Choice {
   Real lambda, dt_free, engine_drag;
 };
 
-Choice automatic(Real viscosity) {
+/// 400 loose beads of 1 mm.
+particles::Packing loose() {
   particles::PsdParams psd;
   particles::LooseCloudParams cloud;
   cloud.n = 400;
   cloud.seed = 8;
-  const particles::Packing p = particles::make_loose_cloud(psd, cloud);
+  return particles::make_loose_cloud(psd, cloud);
+}
+
+Choice automatic(Real viscosity) {
+  const particles::Packing p = loose();
   dem::DemParams dp;
   dp.threads = 1;
   dem::DemEngine e(p.spheres, p.box, {}, dp);
@@ -56,11 +61,7 @@ TEST_CASE("solve interval: automatic, from the drag rate and the drag-free step"
 
 TEST_CASE("coupled step: a fixed step above the coupled stable step is refused with both numbers",
           "[sim][coupling]") {
-  particles::PsdParams psd;
-  particles::LooseCloudParams cloud;
-  cloud.n = 400;
-  cloud.seed = 8;
-  const particles::Packing p = particles::make_loose_cloud(psd, cloud);
+  const particles::Packing p = loose();
   dem::DemParams dp;
   dp.threads = 1;
   dem::DemEngine probe(p.spheres, p.box, {}, dp);
