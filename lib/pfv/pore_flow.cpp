@@ -54,6 +54,13 @@ struct PoreFlow::Impl {
   std::array<bool, triangulation::n_walls> factorised_imposed{};
   Real factorised_storage = 0.0;
   Eigen::VectorXd pressure;
+  // The conditions pore_face was computed for, whether each pore is an unknown, and work
+  // vectors: a step's solve with unchanged conditions recomputes none of them.
+  BoundaryConditions face_bc{};
+  bool have_face = false;
+  std::vector<std::uint8_t> unknown;
+  std::vector<Real> pore_rate, base;
+  Eigen::VectorXd rhs;
 };
 
 PoreFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
@@ -211,7 +218,14 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   for (int w = 0; w < triangulation::n_walls; ++w) imposed[static_cast<std::size_t>(w)] = bc[static_cast<std::size_t>(w)].imposed_pressure;
   const Real storage_scale = compressible ? 1.0 / (terms.bulk_modulus * terms.dt) : 0.0;
   const bool same_system = m.factorised && imposed == m.factorised_imposed && storage_scale == m.factorised_storage;
-  m.pore_face = m.imposed_face(bc);  // checks the imposed pressures of this call
+  bool same_faces = m.have_face;
+  for (std::size_t w = 0; w < bc.size() && same_faces; ++w)
+    same_faces = bc[w].imposed_pressure == m.face_bc[w].imposed_pressure && bc[w].pressure == m.face_bc[w].pressure;
+  if (!same_faces) {
+    m.pore_face = m.imposed_face(bc);  // checks the imposed pressures of this call
+    m.face_bc = bc;
+    m.have_face = true;
+  }
   if (!same_system) {
     m.storage.assign(P, 0.0);
     if (compressible) {
@@ -222,7 +236,12 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   }
   const std::vector<std::int32_t>& face = m.pore_face;
   const std::vector<std::uint8_t>& reached = m.reached;
-  auto is_unknown = [&](std::int32_t q) { return face[static_cast<std::size_t>(q)] == not_imposed && reached[static_cast<std::size_t>(q)]; };
+  if (!same_system || !same_faces) {
+    m.unknown.resize(P);
+    for (std::size_t q = 0; q < P; ++q) m.unknown[q] = face[q] == not_imposed && reached[q];
+  }
+  const std::vector<std::uint8_t>& unknown = m.unknown;
+  auto is_unknown = [&](std::int32_t q) { return unknown[static_cast<std::size_t>(q)] != 0; };
   auto fixed_pressure = [&](std::int32_t q) {
     const std::int32_t f = face[static_cast<std::size_t>(q)];
     return f == not_imposed ? 0.0 : bc[static_cast<std::size_t>(f)].pressure;
@@ -231,22 +250,33 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   // The unknowns are x = p - base: base is the imposed pressure of imposed pores, the previous
   // pressure of unknown pores of a compressible fluid (x is then the increment, which the
   // storage term sees without cancellation), 0 otherwise. Identity rows get x = 0.
-  std::vector<Real> pore_rate(P, 0.0);
+  std::vector<Real>& pore_rate = m.pore_rate;
+  pore_rate.assign(P, 0.0);
   if (!terms.volume_rate.empty())
     for (std::size_t k = 0; k < n; ++k) pore_rate[static_cast<std::size_t>(m.pore_of_cell[k])] += terms.volume_rate[k];
-  std::vector<Real> base(P, 0.0);
-  for (std::size_t q = 0; q < P; ++q) base[q] = fixed_pressure(static_cast<std::int32_t>(q));
+  std::vector<Real>& base = m.base;
+  base.resize(P);
+  bool any_base = false;
+  for (std::size_t q = 0; q < P; ++q) {
+    base[q] = fixed_pressure(static_cast<std::int32_t>(q));
+    any_base |= base[q] != 0;
+  }
   if (compressible)  // a pore's cells share one pressure: take its first cell's
     for (std::size_t k = n; k-- > 0;) {
       const auto q = static_cast<std::size_t>(m.pore_of_cell[k]);
-      if (is_unknown(static_cast<std::int32_t>(q))) base[q] = terms.previous_pressure[k];
+      if (is_unknown(static_cast<std::int32_t>(q))) {
+        base[q] = terms.previous_pressure[k];
+        any_base |= base[q] != 0;
+      }
     }
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(P));
+  Eigen::VectorXd& rhs = m.rhs;
+  rhs.setZero(static_cast<Eigen::Index>(P));
   FlowSolution out;
   for (std::size_t q = 0; q < P; ++q) {
     if (is_unknown(static_cast<std::int32_t>(q))) rhs[static_cast<Eigen::Index>(q)] = -pore_rate[q];
     else if (face[q] == not_imposed) out.isolated_volume_rate += pore_rate[q];
   }
+  if (any_base)  // all base 0: no drops
   for (const Link& l : m.links) {
     const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
     const Real drop = l.g * (base[static_cast<std::size_t>(l.a)] - base[static_cast<std::size_t>(l.b)]);
