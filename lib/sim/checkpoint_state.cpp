@@ -65,17 +65,44 @@ const std::string& ExtrasReader::string(const std::string& name) const {
   return find(extras_.strings, file_, "strings", name);
 }
 
+namespace {
+
+/// A mesh source's reals under `coupling.<name>_*` (its step and flags go with the caller's
+/// integers).
+void put_source_reals(const std::string& name, const MeshSource& m, io::CheckpointExtras& x) {
+  x.reals["coupling." + name + "_box"] = {m.box.lo.x(), m.box.lo.y(), m.box.lo.z(), m.box.hi.x(), m.box.hi.y(), m.box.hi.z()};
+  x.reals["coupling." + name + "_position"] = flatten(m.position);
+  x.reals["coupling." + name + "_radius"] = m.radius;
+  x.reals["coupling." + name + "_dt"] = {m.dt};
+}
+
+MeshSource get_source_reals(const std::string& name, const ExtrasReader& in) {
+  MeshSource m;
+  const std::vector<double>& b = in.reals("coupling." + name + "_box", 6);
+  m.box = Box{Vec3(b[0], b[1], b[2]), Vec3(b[3], b[4], b[5])};
+  m.position = unflatten(in.reals("coupling." + name + "_position"), in, "coupling." + name + "_position");
+  m.radius = in.reals("coupling." + name + "_radius", m.position.size());
+  m.dt = in.real("coupling." + name + "_dt");
+  return m;
+}
+
+const std::vector<std::int64_t>& integers(const ExtrasReader& in, const std::string& name, std::size_t size) {
+  const std::vector<std::int64_t>& v = in.integers(name);
+  if (v.size() != size)
+    throw InputError(fmt::format("{}: /extras/integers/{} ({} values, expected {})", in.file(), name, v.size(), size));
+  return v;
+}
+
+}  // namespace
+
 void put_coupled_flow_state(const CoupledFlowState& s, io::CheckpointExtras& x) {
   const pfv::FlowSolution& f = s.solution;
   const CouplingTimes& c = s.counts;
-  x.integers["coupling.has_mesh"] = {s.has_mesh ? 1 : 0};
-  x.reals["coupling.mesh_box"] = {s.mesh_box.lo.x(), s.mesh_box.lo.y(), s.mesh_box.lo.z(),
-                                  s.mesh_box.hi.x(), s.mesh_box.hi.y(), s.mesh_box.hi.z()};
-  x.reals["coupling.mesh_position"] = flatten(s.mesh_position);
-  x.reals["coupling.mesh_radius"] = s.mesh_radius;
+  const MeshSource mesh = s.mesh.value_or(MeshSource{});
+  x.integers["coupling.has_mesh"] = {s.mesh ? 1 : 0};
+  x.integers["coupling.mesh_step"] = {mesh.step, mesh.background ? 1 : 0};
+  put_source_reals("mesh", mesh, x);
   x.reals["coupling.warm_start"] = s.warm_start;
-  x.integers["coupling.mesh_step"] = {s.mesh_step, s.mesh_background ? 1 : 0};
-  x.reals["coupling.mesh_dt"] = {s.mesh_dt};
   x.reals["coupling.cell_pressure"] = f.cell_pressure;
   x.integers["coupling.isolated"] = std::vector<std::int64_t>(f.isolated.begin(), f.isolated.end());
   x.reals["coupling.throat_flux"] = f.throat_flux;
@@ -88,27 +115,20 @@ void put_coupled_flow_state(const CoupledFlowState& s, io::CheckpointExtras& x) 
   x.integers["coupling.last_solve_step"] = {s.last_solve_step};
   x.integers["coupling.solve_interval"] = {s.solve_interval};
   x.integers["coupling.counts"] = {c.steps, c.solves, c.remeshes, c.factorisations};
-  x.integers["coupling.pending"] = {s.has_pending ? 1 : 0, s.pending_step, s.pending_swap_step};
-  x.reals["coupling.pending_box"] = {s.pending_box.lo.x(), s.pending_box.lo.y(), s.pending_box.lo.z(),
-                                     s.pending_box.hi.x(), s.pending_box.hi.y(), s.pending_box.hi.z()};
-  x.reals["coupling.pending_position"] = flatten(s.pending_position);
-  x.reals["coupling.pending_radius"] = s.pending_radius;
-  x.reals["coupling.pending_dt"] = {s.pending_dt};
+  const MeshSource pending = s.pending.value_or(MeshSource{});
+  x.integers["coupling.pending"] = {s.pending ? 1 : 0, pending.step, s.pending_swap_step};
+  put_source_reals("pending", pending, x);
 }
 
 CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
   CoupledFlowState s;
-  s.has_mesh = in.integer("coupling.has_mesh") != 0;
-  const std::vector<double>& b = in.reals("coupling.mesh_box", 6);
-  s.mesh_box = Box{Vec3(b[0], b[1], b[2]), Vec3(b[3], b[4], b[5])};
-  s.mesh_position = unflatten(in.reals("coupling.mesh_position"), in, "coupling.mesh_position");
-  s.mesh_radius = in.reals("coupling.mesh_radius", s.mesh_position.size());
+  if (in.integer("coupling.has_mesh") != 0) {
+    s.mesh = get_source_reals("mesh", in);
+    const std::vector<std::int64_t>& ms = integers(in, "coupling.mesh_step", 2);
+    s.mesh->step = ms[0];
+    s.mesh->background = ms[1] != 0;
+  }
   s.warm_start = in.reals("coupling.warm_start");
-  const std::vector<std::int64_t>& ms = in.integers("coupling.mesh_step");
-  if (ms.size() != 2) throw InputError(fmt::format("{}: /extras/integers/coupling.mesh_step (expected 2 values)", in.file()));
-  s.mesh_step = ms[0];
-  s.mesh_background = ms[1] != 0;
-  s.mesh_dt = in.real("coupling.mesh_dt");
   pfv::FlowSolution& f = s.solution;
   f.cell_pressure = in.reals("coupling.cell_pressure");
   const std::vector<std::int64_t>& iso = in.integers("coupling.isolated");
@@ -116,8 +136,7 @@ CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
   f.throat_flux = in.reals("coupling.throat_flux");
   const std::vector<double>& q = in.reals("coupling.face_inflow", f.face_inflow.size());
   std::copy(q.begin(), q.end(), f.face_inflow.begin());
-  const std::vector<std::int64_t>& n = in.integers("coupling.solution_counts");
-  if (n.size() != 3) throw InputError(fmt::format("{}: /extras/integers/coupling.solution_counts (expected 3 values)", in.file()));
+  const std::vector<std::int64_t>& n = integers(in, "coupling.solution_counts", 3);
   f.n_unknowns = n[0];
   f.n_isolated_cells = n[1];
   f.refactorised = n[2] != 0;
@@ -132,22 +151,18 @@ CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
   s.worst_mass_balance = in.real("coupling.worst_mass_balance");
   s.last_solve_step = in.integer("coupling.last_solve_step");
   s.solve_interval = in.integer("coupling.solve_interval");
-  const std::vector<std::int64_t>& c = in.integers("coupling.counts");
-  if (c.size() != 4) throw InputError(fmt::format("{}: /extras/integers/coupling.counts (expected 4 values)", in.file()));
+  const std::vector<std::int64_t>& c = integers(in, "coupling.counts", 4);
   s.counts.steps = c[0];
   s.counts.solves = c[1];
   s.counts.remeshes = c[2];
   s.counts.factorisations = c[3];
-  const std::vector<std::int64_t>& pending = in.integers("coupling.pending");
-  if (pending.size() != 3) throw InputError(fmt::format("{}: /extras/integers/coupling.pending (expected 3 values)", in.file()));
-  s.has_pending = pending[0] != 0;
-  s.pending_step = pending[1];
-  s.pending_swap_step = pending[2];
-  const std::vector<double>& pb = in.reals("coupling.pending_box", 6);
-  s.pending_box = Box{Vec3(pb[0], pb[1], pb[2]), Vec3(pb[3], pb[4], pb[5])};
-  s.pending_position = unflatten(in.reals("coupling.pending_position"), in, "coupling.pending_position");
-  s.pending_radius = in.reals("coupling.pending_radius", s.pending_position.size());
-  s.pending_dt = in.real("coupling.pending_dt");
+  const std::vector<std::int64_t>& pending = integers(in, "coupling.pending", 3);
+  if (pending[0] != 0) {
+    s.pending = get_source_reals("pending", in);
+    s.pending->step = pending[1];
+    s.pending->background = true;
+    s.pending_swap_step = pending[2];
+  }
   return s;
 }
 

@@ -127,8 +127,22 @@ particles::Packing CoupledFlow::current_packing(const dem::DemEngine& engine) {
   return now;
 }
 
+particles::Packing CoupledFlow::stored_packing(const MeshSource& source, const dem::DemEngine& engine) {
+  const std::size_t n = engine.particles().n();
+  if (source.position.size() != n || source.radius.size() != n)
+    throw RunError(fmt::format("coupled flow: a stored mesh source has {} spheres, the engine {}",
+                               source.position.size(), n));
+  particles::Packing p;
+  p.box = source.box;
+  p.spheres = engine.particles();
+  p.spheres.position = source.position;
+  p.spheres.radius = source.radius;
+  return p;
+}
+
 void CoupledFlow::launch(particles::Packing packing, std::int64_t step, std::int64_t swap_step, Real dt) {
-  pending_source_ = PendingSource{packing.box, packing.spheres.position, packing.spheres.radius, step, swap_step, dt};
+  pending_source_ = MeshSource{packing.box, packing.spheres.position, packing.spheres.radius, step, dt, true};
+  pending_swap_step_ = swap_step;
   pending_ = std::async(std::launch::async, [this, packing = std::move(packing), step, dt, bc = bc_]() mutable {
     Prepared p = prepare(std::move(packing), step, dt, bc);
     p.mesh->background = true;
@@ -246,14 +260,9 @@ void CoupledFlow::locate_sources() {
 
 CoupledFlowState CoupledFlow::state() const {
   CoupledFlowState st;
-  st.has_mesh = mesh_ != nullptr;
   if (mesh_) {
-    st.mesh_box = mesh_->packing.box;
-    st.mesh_position = mesh_->packing.spheres.position;
-    st.mesh_radius = mesh_->packing.spheres.radius;
-    st.mesh_step = mesh_->step;
-    st.mesh_dt = mesh_->estimate_dt;
-    st.mesh_background = mesh_->background;
+    st.mesh = MeshSource{mesh_->packing.box, mesh_->packing.spheres.position, mesh_->packing.spheres.radius,
+                         mesh_->step,        mesh_->estimate_dt,              mesh_->background};
     st.warm_start = mesh_->flow->warm_start();
   }
   st.solution = solution_;
@@ -264,38 +273,22 @@ CoupledFlowState CoupledFlow::state() const {
   st.last_solve_step = last_solve_step_;
   st.solve_interval = solve_interval_;
   st.counts = times_;
-  if (pending_.valid()) {
-    st.has_pending = true;
-    st.pending_box = pending_source_.box;
-    st.pending_position = pending_source_.position;
-    st.pending_radius = pending_source_.radius;
-    st.pending_step = pending_source_.step;
-    st.pending_swap_step = pending_source_.swap_step;
-    st.pending_dt = pending_source_.dt;
-  }
   st.counts.volume_rates = st.counts.solve = st.counts.forces = st.counts.remesh = 0.0;
+  if (pending_.valid()) {
+    st.pending = pending_source_;
+    st.pending_swap_step = pending_swap_step_;
+  }
   return st;
 }
 
 void CoupledFlow::restore(const CoupledFlowState& st, const dem::DemEngine& engine) {
   Stopwatch clock;
   mesh_.reset();
-  if (st.has_mesh) {
-    const std::size_t n = engine.particles().n();
-    if (st.mesh_position.size() != n || st.mesh_radius.size() != n)
-      throw RunError(fmt::format("coupled flow: the stored mesh has {} spheres, the engine {}", st.mesh_position.size(), n));
-    particles::Packing then;
-    then.box = st.mesh_box;
-    then.spheres = engine.particles();
-    then.spheres.position = st.mesh_position;
-    then.spheres.radius = st.mesh_radius;
-    if (st.mesh_background)
-      mesh_ = std::async(std::launch::async, [&] { return prepare(std::move(then), st.mesh_step, st.mesh_dt, bc_); })
-                  .get()
-                  .mesh;
-    else
-      mesh_ = prepare(std::move(then), st.mesh_step, st.mesh_dt, bc_).mesh;
-    mesh_->background = st.mesh_background;
+  if (const std::optional<MeshSource>& m = st.mesh) {
+    particles::Packing then = stored_packing(*m, engine);
+    auto rebuild = [&] { return prepare(std::move(then), m->step, m->dt, bc_).mesh; };
+    mesh_ = m->background ? std::async(std::launch::async, rebuild).get() : rebuild();
+    mesh_->background = m->background;
     if (st.solution.cell_pressure.size() != mesh_->mesh.n_cells())
       throw RunError(fmt::format("coupled flow: the stored solution has {} cells, the rebuilt mesh {}",
                                  st.solution.cell_pressure.size(), mesh_->mesh.n_cells()));
@@ -309,16 +302,8 @@ void CoupledFlow::restore(const CoupledFlowState& st, const dem::DemEngine& engi
   solve_interval_ = st.solve_interval;
   times_ = st.counts;
   pending_ = {};
-  if (st.has_pending) {
-    if (st.pending_position.size() != engine.particles().n() || st.pending_radius.size() != engine.particles().n())
-      throw RunError("coupled flow: the stored background remesh does not have the engine's spheres");
-    particles::Packing then;
-    then.box = st.pending_box;
-    then.spheres = engine.particles();
-    then.spheres.position = st.pending_position;
-    then.spheres.radius = st.pending_radius;
-    launch(std::move(then), st.pending_step, st.pending_swap_step, st.pending_dt);
-  }
+  if (st.pending)
+    launch(stored_packing(*st.pending, engine), st.pending->step, st.pending_swap_step, st.pending->dt);
   times_.remesh = clock.seconds();
 }
 
@@ -370,7 +355,7 @@ Real CoupledFlow::estimate_drag_rate(Mesh& m, Real dt, const pfv::BoundaryCondit
 void CoupledFlow::before_step(dem::DemEngine& engine) {
   bool fresh = false;
   if (pending_.valid()) {
-    if (engine.step_count() >= pending_source_.swap_step) {  // put in place, waiting if not ready
+    if (engine.step_count() >= pending_swap_step_) {  // put in place, waiting if not ready
       Stopwatch clock;
       adopt(pending_.get(), engine);
       times_.remesh += clock.seconds();

@@ -76,18 +76,23 @@ struct CouplingTimes {
   std::int64_t steps = 0, solves = 0, remeshes = 0, factorisations = 0;
 };
 
+/// The spheres and box a mesh is (or is being) built from, and how: enough to build the same
+/// mesh, operators and factorisation again, to the last bit.
+struct MeshSource {
+  Box box;
+  std::vector<Vec3> position;  ///< Per sphere, in the engine's order [m].
+  std::vector<Real> radius;    ///< [m]
+  std::int64_t step = 0;       ///< Engine step of the spheres.
+  Real dt = 0.0;               ///< Time step of the mesh's drag estimate [s].
+  bool background = false;     ///< Prepared in a background thread.
+};
+
 /// What a checkpoint keeps of the coupling so that a restarted run continues bit for bit: the
-/// spheres and box the current mesh was built from (the mesh, its geometry, operators and
-/// factorisation are rebuilt from them exactly), the last solution (previous pressures of a
-/// compressible fluid, the face flows reported between solves), the drag rate and counters.
+/// source of the current mesh, the last solution (previous pressures of a compressible fluid,
+/// the face flows reported between solves), the drag rate, counters and a background remesh
+/// in flight.
 struct CoupledFlowState {
-  bool has_mesh = false;
-  Box mesh_box;
-  std::vector<Vec3> mesh_position;   ///< Per sphere, in the engine's order [m].
-  std::vector<Real> mesh_radius;     ///< [m]
-  std::int64_t mesh_step = 0;
-  Real mesh_dt = 0.0;                ///< Time step of the mesh's drag estimate [s].
-  bool mesh_background = false;      ///< The mesh was prepared in a background thread.
+  std::optional<MeshSource> mesh;
   pfv::FlowSolution solution;        ///< Without solver report and timings.
   std::vector<Real> warm_start;      ///< The pressure system's last unknowns (iterative solvers).
   Real drag_rate = 0.0;
@@ -95,14 +100,9 @@ struct CoupledFlowState {
   Real worst_mass_balance = 0.0;
   std::int64_t last_solve_step = -1;
   CouplingTimes counts;              ///< Counters carried on; the times restart from 0.
-  /// A background remesh in flight: the spheres and box it is built from, the step it was
-  /// started at, the step it is put in place at, and the time step of its drag estimate.
-  bool has_pending = false;
-  Box pending_box;
-  std::vector<Vec3> pending_position;
-  std::vector<Real> pending_radius;
-  std::int64_t pending_step = 0, pending_swap_step = 0;
-  Real pending_dt = 0.0;
+  /// A background remesh in flight, and the step it is put in place at.
+  std::optional<MeshSource> pending;
+  std::int64_t pending_swap_step = 0;
 };
 
 class CoupledFlow {
@@ -171,13 +171,6 @@ class CoupledFlow {
     Real drag_rate = 0.0;
     double seconds = 0.0;
   };
-  struct PendingSource {
-    Box box;
-    std::vector<Vec3> position;
-    std::vector<Real> radius;
-    std::int64_t step = 0, swap_step = 0;
-    Real dt = 0.0;
-  };
   std::unique_ptr<Mesh> build_mesh(particles::Packing packing, std::int64_t step) const;
   /// Builds a mesh and estimates its drag rate; touches no member (runs in the background).
   Prepared prepare(particles::Packing packing, std::int64_t step, Real dt, const pfv::BoundaryConditions& bc) const;
@@ -185,6 +178,8 @@ class CoupledFlow {
   /// Puts `next` in place: carries pressures, locates sources, sets the engine's drag rate.
   void adopt(Prepared next, dem::DemEngine& engine);
   static particles::Packing current_packing(const dem::DemEngine& engine);
+  /// The engine's spheres at the positions and radii of `source` (RunError when the counts differ).
+  static particles::Packing stored_packing(const MeshSource& source, const dem::DemEngine& engine);
   bool remesh_due(const dem::DemEngine& engine) const;
   void locate_sources();  // point sources and face flows on the current mesh
   Real estimate_drag_rate(Mesh& mesh, Real dt, const pfv::BoundaryConditions& bc) const;
@@ -199,7 +194,8 @@ class CoupledFlow {
   std::vector<std::pair<std::size_t, Real>> face_flow_cells_;  // (cell, rate) of the face flows
   std::unique_ptr<Mesh> mesh_;
   std::future<Prepared> pending_;
-  PendingSource pending_source_;
+  MeshSource pending_source_;
+  std::int64_t pending_swap_step_ = 0;
   pfv::FlowSolution solution_;
   std::vector<Real> rates_;
   std::vector<Vec3> forces_;
