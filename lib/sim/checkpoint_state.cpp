@@ -54,12 +54,14 @@ const std::vector<std::int64_t>& ExtrasReader::integers(const std::string& name)
   return find(extras_.integers, file_, "integers", name);
 }
 
-std::int64_t ExtrasReader::integer(const std::string& name) const {
+const std::vector<std::int64_t>& ExtrasReader::integers(const std::string& name, std::size_t size) const {
   const std::vector<std::int64_t>& v = integers(name);
-  if (v.size() != 1)
-    throw InputError(fmt::format("{}: /extras/integers/{} ({} values, expected 1)", file_, name, v.size()));
-  return v[0];
+  if (v.size() != size)
+    throw InputError(fmt::format("{}: /extras/integers/{} ({} values, expected {})", file_, name, v.size(), size));
+  return v;
 }
+
+std::int64_t ExtrasReader::integer(const std::string& name) const { return integers(name, 1)[0]; }
 
 const std::string& ExtrasReader::string(const std::string& name) const {
   return find(extras_.strings, file_, "strings", name);
@@ -84,13 +86,6 @@ MeshSource get_source_reals(const std::string& name, const ExtrasReader& in) {
   m.radius = in.reals("coupling." + name + "_radius", m.position.size());
   m.dt = in.real("coupling." + name + "_dt");
   return m;
-}
-
-const std::vector<std::int64_t>& integers(const ExtrasReader& in, const std::string& name, std::size_t size) {
-  const std::vector<std::int64_t>& v = in.integers(name);
-  if (v.size() != size)
-    throw InputError(fmt::format("{}: /extras/integers/{} ({} values, expected {})", in.file(), name, v.size(), size));
-  return v;
 }
 
 }  // namespace
@@ -124,7 +119,7 @@ CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
   CoupledFlowState s;
   if (in.integer("coupling.has_mesh") != 0) {
     s.mesh = get_source_reals("mesh", in);
-    const std::vector<std::int64_t>& ms = integers(in, "coupling.mesh_step", 2);
+    const std::vector<std::int64_t>& ms = in.integers("coupling.mesh_step", 2);
     s.mesh->step = ms[0];
     s.mesh->background = ms[1] != 0;
   }
@@ -136,7 +131,7 @@ CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
   f.throat_flux = in.reals("coupling.throat_flux");
   const std::vector<double>& q = in.reals("coupling.face_inflow", f.face_inflow.size());
   std::copy(q.begin(), q.end(), f.face_inflow.begin());
-  const std::vector<std::int64_t>& n = integers(in, "coupling.solution_counts", 3);
+  const std::vector<std::int64_t>& n = in.integers("coupling.solution_counts", 3);
   f.n_unknowns = n[0];
   f.n_isolated_cells = n[1];
   f.refactorised = n[2] != 0;
@@ -151,12 +146,12 @@ CoupledFlowState get_coupled_flow_state(const ExtrasReader& in) {
   s.worst_mass_balance = in.real("coupling.worst_mass_balance");
   s.last_solve_step = in.integer("coupling.last_solve_step");
   s.solve_interval = in.integer("coupling.solve_interval");
-  const std::vector<std::int64_t>& c = integers(in, "coupling.counts", 4);
+  const std::vector<std::int64_t>& c = in.integers("coupling.counts", 4);
   s.counts.steps = c[0];
   s.counts.solves = c[1];
   s.counts.remeshes = c[2];
   s.counts.factorisations = c[3];
-  const std::vector<std::int64_t>& pending = integers(in, "coupling.pending", 3);
+  const std::vector<std::int64_t>& pending = in.integers("coupling.pending", 3);
   if (pending[0] != 0) {
     s.pending = get_source_reals("pending", in);
     s.pending->step = pending[1];

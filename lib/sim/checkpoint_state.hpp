@@ -22,6 +22,8 @@ class ExtrasReader {
   const std::vector<double>& reals(const std::string& name, std::size_t size) const;
   Real real(const std::string& name) const { return reals(name, 1)[0]; }
   const std::vector<std::int64_t>& integers(const std::string& name) const;
+  /// `name` with exactly `size` values.
+  const std::vector<std::int64_t>& integers(const std::string& name, std::size_t size) const;
   std::int64_t integer(const std::string& name) const;
   const std::string& string(const std::string& name) const;
   const std::string& file() const { return file_; }

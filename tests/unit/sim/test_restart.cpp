@@ -75,6 +75,15 @@ sim::RunSettings settings(const TempDir& dir) {
   return in;
 }
 
+/// Flow from z_min (2 kPa) to z_max (0) under the stage's walls.
+sim::StageParams injection_stage() {
+  sim::StageParams s = stage("inject", sim::StageKind::flow);
+  s.pressure[z_min].imposed_pressure = true;
+  s.pressure[z_min].pressure = 2e3;
+  s.pressure[z_max].imposed_pressure = true;
+  return s;
+}
+
 struct Outcome {
   particles::Packing packing;
   std::string csv;
@@ -147,10 +156,7 @@ TEST_CASE("restart: a flow stage continues bit for bit (held forces, compressibl
   in.coupling.bulk_modulus = 2e9;            // pressures carried from step to step and across remeshes
   in.coupling.remesh_displacement = 0.01;    // several remeshes before and after the checkpoint
   in.stages.push_back(stage("settle", sim::StageKind::settle));
-  sim::StageParams inject = stage("inject", sim::StageKind::flow);
-  inject.pressure[z_min].imposed_pressure = true;
-  inject.pressure[z_min].pressure = 2e3;
-  inject.pressure[z_max].imposed_pressure = true;
+  sim::StageParams inject = injection_stage();
   inject.duration = 6e-4;
   inject.record_interval = 7;
   in.stages.push_back(inject);
@@ -163,10 +169,7 @@ TEST_CASE("restart: a background remesh in flight at the checkpoint is rebuilt a
   sim::RunSettings in = settings(dir);
   in.coupling.remesh_interval = 100;   // remeshes due at known steps of the stage
   in.coupling.background_remesh = 40;  // each put in place 40 steps after it was due
-  sim::StageParams inject = stage("inject", sim::StageKind::flow);
-  inject.pressure[z_min].imposed_pressure = true;
-  inject.pressure[z_min].pressure = 2e3;
-  inject.pressure[z_max].imposed_pressure = true;
+  sim::StageParams inject = injection_stage();
   inject.duration = 5e-4;
   inject.record_interval = 5;
   in.stages.push_back(inject);
