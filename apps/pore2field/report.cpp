@@ -54,6 +54,10 @@ std::string pack_report(const packing::PackResult& r, const particles::Packing& 
   row("coordination", fmt::format("{:.3f} (mechanical {:.3f})", m.coordination, m.mechanical_coordination));
   row("largest overlap", fmt::format("{:.3g} x the smaller radius", m.max_overlap_ratio));
   row("steps", fmt::format("{} ({} neighbour rebuilds)", r.steps, r.rebuilds));
+  if (r.growth_backoffs > 0) {
+    row("growth back-offs", fmt::format("{} (a sphere was crushed during growth; growth went back and the rate is x {:g})",
+                                        r.growth_backoffs, std::ldexp(1.0, -r.growth_backoffs)));
+  }
   row("packing time", fmt::format("{:.2f} s ({:.3g} particle-steps/s)", r.wall_seconds,
                                   static_cast<double>(r.steps) * static_cast<double>(cloud.spheres.n()) / r.wall_seconds));
   return out;

@@ -78,9 +78,10 @@ pack() {
   "$P2F" -q pack "$WORK/$name.yaml" -o "$WORK/$name.h5" > "$WORK/$name.out" 2>&1 || rc=$?
   local retried=""
   if [ $rc -ne 0 ] && grep -q "growth stage: dem: overlap" "$WORK/$name.out"; then
-    # The early growth (2 sigma / E per update, every 5 steps) can crush a fine sphere
-    # between a coarse one and a wall or a jammed cluster (1 seed in 20 at N = 20 000, and at 100 000 and 200 000):
-    # half the rate is kept and said (status "+growth_interval_10"; docs/validation.md).
+    # The early growth (2 sigma / E per update, every 5 steps) can crush a fine sphere between
+    # coarse ones. The packer now goes back and halves the rate itself ("growth back-offs" in
+    # its report, status "+growth_backoffs_K"); packings made before it did were rerun at half
+    # the rate here (status "+growth_interval_10"; docs/validation.md).
     mv "$WORK/$name.out" "$WORK/$name.first.out"
     sed -i 's/growth_interval: 5/growth_interval: 10/' "$WORK/$name.yaml"
     rc=0
@@ -92,6 +93,9 @@ pack() {
   if [ $rc -ne 0 ]; then
     if grep -q unreachable "$WORK/$name.out"; then status=unreachable; else status=failed; fi
   fi
+  local backoffs
+  backoffs=$(sed -n 's/^ *growth back-offs *\([0-9]*\).*/\1/p' "$WORK/$name.out")
+  [ -n "$backoffs" ] && retried="$retried+growth_backoffs_$backoffs"
   echo "$status$retried" > "$WORK/$name.status"
   echo "study: pack $name (N=$n M=$m target=$target seed=$seed): $status in $(cat "$WORK/$name.seconds") s" >&2
 }

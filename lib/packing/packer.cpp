@@ -8,9 +8,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 namespace p2f::packing {
 namespace {
+
+/// Steps between two engine snapshots kept during growth, to go back to after a crush.
+constexpr std::int64_t growth_snapshot_interval = 200;
+/// Halvings of the growth rate tried before a crush during growth stops the packing.
+constexpr int max_growth_backoffs = 4;
 
 enum Stage { growth = 0, lubrication = 1, relaxation = 2 };
 const char* stage_name(Stage s) {
@@ -34,6 +40,22 @@ void record(PackHistory& h, const dem::DemMeasures& m, Stage stage, Real frictio
   h["coordination"].push_back(m.coordination);
   h["growth_factor"].push_back(growth_factor);
 }
+
+/// Drops the history rows recorded after `step`.
+void truncate_history(PackHistory& h, std::int64_t step) {
+  const std::vector<double>& steps = h["step"];
+  const auto keep = static_cast<std::size_t>(
+      std::upper_bound(steps.begin(), steps.end(), static_cast<double>(step)) - steps.begin());
+  for (auto& [name, column] : h) column.resize(std::min(keep, column.size()));
+}
+
+/// The state growth goes back to after a crushed sphere: the engine and the packer's own
+/// variables at a step of the growth stage.
+struct GrowthSnapshot {
+  dem::EngineSnapshot engine;
+  Real growth_factor;
+  bool goal_reached;
+};
 
 /// The packing at the PSD's own scale: every length divided by the growth factor.
 particles::Packing rescaled(const dem::DemEngine& e, const particles::Packing& cloud, Real growth_factor) {
@@ -78,8 +100,9 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
   dem::DemEngine e(cloud.spheres, cloud.box, material, dem_params);
   PackResult result;
   const Real goal = params.target_stress;
-  const Real fast_rate = 2.0 * goal / material.young_modulus;
-  const Real slow_rate = 0.1 * fast_rate;
+  Real fast_rate = 2.0 * goal / material.young_modulus;
+  Real slow_rate = 0.1 * fast_rate;
+  std::deque<GrowthSnapshot> saved;  // the last two, growth_snapshot_interval steps apart
   const Real start_porosity = dem::measure(e).porosity;
   Real mu = std::tan(material.friction_angle);
   Real growth_factor = 1.0;
@@ -97,6 +120,10 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
                                    params.max_steps, stage_name(stage), m.porosity, mu, m.mean_stress, m.unbalanced_force)};
       break;
     }
+    if (stage == growth && e.step_count() % growth_snapshot_interval == 0) {
+      saved.push_back({e.snapshot(), growth_factor, goal_reached});
+      if (saved.size() > 2) saved.pop_front();
+    }
     if (e.step_count() % params.growth_interval == 0) {
       // The growth law (docs/MODEL.md section 2), applied once per growth interval.
       const Real sigma = mean_wall_stress(e.walls());
@@ -108,6 +135,25 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
       growth_factor *= factor;
     }
     const Status s = e.step();
+    if (!s.ok() && stage == growth && result.growth_backoffs < max_growth_backoffs && !saved.empty()) {
+      // A sphere crushed between growing neighbours (a fine one between coarse ones, which the
+      // mean stress does not see): go back to a snapshot taken before it started and grow at
+      // half the rate from there. A packing that never fails is not changed by this.
+      const std::int64_t failed_at = e.step_count();
+      const std::size_t back = saved.back().engine.step_count + growth_snapshot_interval / 2 <= failed_at ? saved.size() - 1 : 0;
+      GrowthSnapshot& g = saved[back];
+      spdlog::warn("pack: {}; growth goes back to step {} at half the rate", s.message, g.engine.step_count);
+      e = dem::DemEngine::restore(g.engine);
+      growth_factor = g.growth_factor;
+      goal_reached = g.goal_reached;
+      saved.resize(back + 1);
+      truncate_history(result.history, e.step_count());
+      fast_rate *= 0.5;
+      slow_rate *= 0.5;
+      ++result.growth_backoffs;
+      m = dem::measure(e);
+      continue;
+    }
     if (!s.ok()) {
       result.status = {s.code, fmt::format("pack: {} stage: {}", stage_name(stage), s.message)};
       m = dem::measure(e);

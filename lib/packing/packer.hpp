@@ -15,6 +15,10 @@
 ///    and the packing relaxes until the stress is within 1 % of the goal and the unbalanced force
 ///    is below max_unbalanced_force. If the friction has reached zero and the porosity is still above the
 ///    target, the packing relaxes and the result says the target is unreachable.
+/// If a sphere is crushed during growth (the DEM reports an overlap beyond its limit: a fine
+/// sphere caught between growing coarse ones, which the mean stress does not see), growth goes
+/// back to a snapshot taken before (at most 400 steps earlier) and goes on at half the rate, up
+/// to four times; a packing that never fails is not changed by this.
 /// The packing is finally scaled back homothetically so that its radii are the PSD's own (the
 /// linear contact law makes stresses invariant under that scaling; K* is too).
 
@@ -79,6 +83,8 @@ struct PackResult {
   Real friction_angle = 0.0;
   std::int64_t steps = 0;
   std::int64_t rebuilds = 0;
+  /// Times growth went back after a crushed sphere (each halving the growth rate).
+  int growth_backoffs = 0;
   Real wall_seconds = 0.0;
 };
 

@@ -4,7 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 using namespace p2f;
 using Catch::Detail::Approx;
@@ -105,6 +107,29 @@ TEST_CASE("pack: an unreachable porosity stops with friction zero and says what 
   CHECK(reached > 0.3);
   CHECK(reached < 0.45);
   CHECK(r.final_measures.unbalanced_force < 0.01);
+}
+
+TEST_CASE("pack: a sphere crushed during growth sends growth back at half the rate", "[pack][slow]") {
+  // At 50 kPa (sigma / E = 5e-3) the early growth is 1 % of the radius per update: by step 80 a
+  // fine sphere is squeezed to more than half its radius between two coarse ones (the DEM's
+  // overlap limit). Without the back-off the packing stops there as unstable.
+  const particles::Packing c = cloud(2000, 0.5);
+  packing::PackParams p;
+  p.target_porosity = 0.40;  // reached by growth alone: the test is about growth
+  p.target_stress = 5e4;
+  const packing::PackResult r = packing::pack(c, particles::Material{}, dem::DemParams{}, p);
+  INFO(r.status.message);
+  REQUIRE(r.status.ok());
+  CHECK(r.growth_backoffs >= 1);
+  CHECK(r.growth_backoffs <= 4);
+  CHECK(r.final_measures.mean_stress == Approx(5e4).epsilon(0.01));
+  // Overlaps scale with sigma / E: 5 x the 10 kPa test's, below the DEM's limit of 0.5.
+  CHECK(r.final_measures.max_overlap_ratio < 0.5);
+  WARN("growth back-offs: " << r.growth_backoffs);
+  // The history is one trajectory: the rows of the abandoned attempt are gone.
+  const std::vector<double>& steps = r.history.at("step");
+  CHECK(std::adjacent_find(steps.begin(), steps.end(), std::greater_equal<double>()) == steps.end());
+  CHECK(steps.back() == Approx(static_cast<double>(r.steps)));
 }
 
 TEST_CASE("pack: parameters out of range are input errors naming the key", "[pack]") {
