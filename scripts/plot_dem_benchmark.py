@@ -27,7 +27,7 @@ codes = [c for c in ('p2f', 'liggghts', 'yade') if any(r['code'] == c for r in r
 labels = {'p2f': 'pore2field', 'liggghts': 'LIGGGHTS 3.8.0 (MPI ranks)', 'yade': 'Yade 2023.02a'}
 colours = {'p2f': '#1f77b4', 'liggghts': '#ff7f0e', 'yade': '#2ca02c'}
 kinds = [k for k in ('mono', 'bi') if any(r['kind'] == k for r in rows)]
-titles = {'mono': 'monodisperse (d = 1 mm)', 'bi': 'bi-disperse (size ratio ~5, M = 0.3)'}
+titles = {'mono': 'monodisperse (d = 1 mm)', 'bi': 'bi-disperse (size ratio ~5; M = 0.3 at 20 000, 0.5 at 100 000)'}
 rate = {(r['code'], r['kind'], int(r['n']), int(r['threads'])): float(r['particle_steps_per_s']) for r in rows}
 
 fig, axes = plt.subplots(1, len(kinds), figsize=(6.5 * len(kinds), 4.8), squeeze=False)
