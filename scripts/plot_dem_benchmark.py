@@ -10,6 +10,7 @@ python3-numpy.
 """
 import csv
 import os
+import re
 import sys
 
 import matplotlib
@@ -23,6 +24,10 @@ src = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, 'benchmarks', 're
 dst = sys.argv[2] if len(sys.argv) > 2 else os.path.join(root, 'docs', 'dem_benchmark.png')
 
 rows = list(csv.DictReader(open(src)))
+# A run that started on a busy machine ("idle N% before the run" with N < 90) is not drawn: its
+# number says more about the load than about the code.
+idle = lambda r: int(re.search(r'idle (\d+)%', r.get('notes', '')).group(1)) if re.search(r'idle (\d+)%', r.get('notes', '')) else 100
+rows = [r for r in rows if idle(r) >= 90]
 codes = [c for c in ('p2f', 'liggghts', 'yade') if any(r['code'] == c for r in rows)]
 labels = {'p2f': 'pore2field', 'liggghts': 'LIGGGHTS 3.8.0 (MPI ranks)', 'yade': 'Yade 2023.02a'}
 colours = {'p2f': '#1f77b4', 'liggghts': '#ff7f0e', 'yade': '#2ca02c'}
