@@ -124,6 +124,15 @@ YAML
     run_p2f 1 pack small.yaml -o p.h5
     contains "unreachable"; contains "0.2"
     [ -s p.h5 ] || fail "the densest packing reached was not written" ;;
+  pack_backs_off_crushed_sphere)
+    # The paper's mixture at 50 kPa (sigma / E = 5e-3): by step 80 a fine sphere is crushed
+    # between two coarse ones. Growth goes back at half the rate, and the report and the log say so.
+    sed -e 's|@N@|2000|; s|@M@|0.5|; s|@TARGET@|0.40|; s|@THREADS@|1|; s|@SEED@|1|; s|@SAFETY@|0.5|' \
+        -e 's|@OUTDIR@|.|; s|@NAME@|p|; s|target_stress: 10 kPa|target_stress: 50 kPa|' \
+        "$src/benchmarks/pack/case.yaml.in" > crush.yaml
+    run_p2f 0 pack crush.yaml -o p.h5
+    contains "growth back-offs"; contains "growth goes back to step"
+    [ -s p.h5 ] || fail "no packing written" ;;
   pack_unstable_time_step)
     # Ten times the critical step: the run stops as unstable with a message, exit 1, and the
     # state reached is kept beside the requested file, never in it.
