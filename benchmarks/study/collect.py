@@ -40,10 +40,31 @@ def read_json(work, name, err_name):
         return None, 'failed: ' + read_text(os.path.join(work, err_name))[-200:].replace('\n', ' ')
 
 
+def pauses(work):
+    """[(start, end)] epoch seconds during which the study's processes were stopped (SIGSTOP) to
+    give the machine to a timed benchmark: WORK/pauses.log, lines '<epoch> stop|cont ...'."""
+    out, since = [], None
+    for line in read_text(os.path.join(work, 'pauses.log')).splitlines():
+        t, what = line.split()[:2]
+        if what == 'stop':
+            since = float(t)
+        elif what == 'cont' and since is not None:
+            out.append((since, float(t)))
+            since = None
+    return out
+
+
 def pack_row(work, name):
     h5 = os.path.join(work, name + '.h5')
+    seconds = os.path.join(work, name + '.seconds')
+    raw = float(read_text(seconds, 'nan'))
+    # A packing's wall time less the pauses it sat through (its end is when .seconds was written).
+    paused = 0.0
+    if os.path.exists(seconds) and not math.isnan(raw):
+        end = os.path.getmtime(seconds)
+        paused = sum(max(0.0, min(b, end) - max(a, end - raw)) for a, b in pauses(work))
     row = {'status': read_text(os.path.join(work, name + '.status'), 'missing'),
-           'pack_s': float(read_text(os.path.join(work, name + '.seconds'), 'nan'))}
+           'pack_s': raw - paused, 'paused_s': paused}
     if os.path.exists(h5) and not row['status'].startswith('failed'):
         s = pack_stats.stats(h5)
         row.update(porosity=s['porosity'], growth_end=s['growth_end'], phi10=s['phi10'],
