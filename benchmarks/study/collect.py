@@ -369,7 +369,32 @@ def hidden(work, out, coarse_name):
     write(os.path.join(out, 'hidden.csv'), rows)
 
 
+def fig9_table(out):
+    """Prints docs/validation.md's Fig. 9 table (markdown) from OUT/fig9.csv: per N the number of
+    packings, mean K* (mean of 3 axes), its standard deviation over the seeds, the spread of
+    K* over the axes, the porosity range, mean packing and perm times, and the statuses."""
+    import statistics
+    rows = list(csv.DictReader(open(os.path.join(out, 'fig9.csv'))))
+    print('| N | samples | K* mean | std | std / mean | K* spread over axes | porosity | '
+          'packing time [s] (1 thread) | perm time [s] | status |')
+    print('|---|---|---|---|---|---|---|---|---|---|')
+    for n in sorted({int(r['N']) for r in rows}):
+        ok = [r for r in rows if int(r['N']) == n and r['status'].startswith('ok') and r.get('K_star')]
+        k = [float(r['K_star']) for r in ok]
+        if not k:
+            continue
+        std = statistics.stdev(k) if len(k) > 1 else None
+        por = [float(r['porosity']) for r in ok]
+        status = ' / '.join(sorted({r['status'] for r in ok}))
+        print(f"| {n} | {len(k)} | {statistics.mean(k):.4f} | "
+              f"{f'{std:.5f}' if std is not None else '-'} | "
+              f"{f'{100 * std / statistics.mean(k):.2f} %' if std is not None else '-'} | "
+              f"{100 * statistics.mean(float(r['K_axis_spread']) for r in ok):.1f} % | "
+              f"{min(por):.4f}-{max(por):.4f} | {statistics.mean(float(r['pack_s']) for r in ok):.0f} | "
+              f"{statistics.mean(float(r['perm_s']) for r in ok):.1f} | {status} |")
+
+
 if __name__ == '__main__':
     kind, args = sys.argv[1], sys.argv[2:]
-    {'fig4': fig4, 'fig9': fig9, 'pack': pack, 'perm': perm, 'lattices': lattices, 'dem_dt': dem_dt, 'settle_dt': settle_dt, 'viscosity': viscosity, 'hidden': hidden}[kind](*args)
+    {'fig4': fig4, 'fig9': fig9, 'pack': pack, 'perm': perm, 'lattices': lattices, 'dem_dt': dem_dt, 'settle_dt': settle_dt, 'viscosity': viscosity, 'hidden': hidden, 'fig9-table': fig9_table}[kind](*args)
     sys.exit(0)
