@@ -155,7 +155,13 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
       continue;
     }
     if (!s.ok()) {
-      result.status = {s.code, fmt::format("pack: {} stage: {}", stage_name(stage), s.message)};
+      const std::string backoffs =
+          result.growth_backoffs == 0
+              ? std::string()
+              : fmt::format(" (after {} back-offs of the growth, which ran at {:g} x its rate; lower "
+                            "pack.target_stress or raise material.young_modulus)",
+                            result.growth_backoffs, std::ldexp(1.0, -result.growth_backoffs));
+      result.status = {s.code, fmt::format("pack: {} stage: {}{}", stage_name(stage), s.message, backoffs)};
       m = dem::measure(e);
       break;
     }

@@ -132,7 +132,11 @@ YAML
         "$src/benchmarks/pack/case.yaml.in" > crush.yaml
     run_p2f 0 pack crush.yaml -o p.h5
     contains "growth back-offs"; contains "growth goes back to step"
-    [ -s p.h5 ] || fail "no packing written" ;;
+    [ -s p.h5 ] || fail "no packing written"
+    # At 400 kPa four halvings are not enough: the run fails and says what was tried.
+    sed -i 's|target_stress: 50 kPa|target_stress: 400 kPa|' crush.yaml
+    run_p2f 1 pack crush.yaml -o q.h5
+    contains "after 4 back-offs"; contains "pack.target_stress" ;;
   pack_unstable_time_step)
     # Ten times the critical step: the run stops as unstable with a message, exit 1, and the
     # state reached is kept beside the requested file, never in it.
