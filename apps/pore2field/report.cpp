@@ -56,7 +56,7 @@ std::string pack_report(const packing::PackResult& r, const particles::Packing& 
   row("steps", fmt::format("{} ({} neighbour rebuilds)", r.steps, r.rebuilds));
   if (r.growth_backoffs > 0) {
     row("growth back-offs", fmt::format("{} (a sphere was crushed during growth; growth went back and the rate is x {:g})",
-                                        r.growth_backoffs, std::ldexp(1.0, -r.growth_backoffs)));
+                                        r.growth_backoffs, r.growth_rate_scale()));
   }
   row("packing time", fmt::format("{:.2f} s ({:.3g} particle-steps/s)", r.wall_seconds,
                                   static_cast<double>(r.steps) * static_cast<double>(cloud.spheres.n()) / r.wall_seconds));

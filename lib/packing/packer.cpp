@@ -100,8 +100,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
   dem::DemEngine e(cloud.spheres, cloud.box, material, dem_params);
   PackResult result;
   const Real goal = params.target_stress;
-  Real fast_rate = 2.0 * goal / material.young_modulus;
-  Real slow_rate = 0.1 * fast_rate;
+  Real fast_rate = 2.0 * goal / material.young_modulus;  // halved by each back-off
   std::deque<GrowthSnapshot> saved;  // the last two, growth_snapshot_interval steps apart
   const Real start_porosity = dem::measure(e).porosity;
   Real mu = std::tan(material.friction_angle);
@@ -129,7 +128,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
       const Real sigma = mean_wall_stress(e.walls());
       // m_max - 1 per application, as MODEL.md states it (2e4 / E early at 10 kPa): a faster
       // law lets coarse spheres grow into fines faster than the fines can move away.
-      const Real rate = goal_reached ? slow_rate : fast_rate;
+      const Real rate = goal_reached ? 0.1 * fast_rate : fast_rate;
       const Real factor = 1.0 + std::clamp((goal - sigma) / goal, -1.0, 1.0) * rate;
       e.scale_radii(factor);
       growth_factor *= factor;
@@ -149,7 +148,6 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
       saved.resize(back + 1);
       truncate_history(result.history, e.step_count());
       fast_rate *= 0.5;
-      slow_rate *= 0.5;
       ++result.growth_backoffs;
       m = dem::measure(e);
       continue;
@@ -160,7 +158,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
               ? std::string()
               : fmt::format(" (after {} back-offs of the growth, which ran at {:g} x its rate; lower "
                             "pack.target_stress or raise material.young_modulus)",
-                            result.growth_backoffs, std::ldexp(1.0, -result.growth_backoffs));
+                            result.growth_backoffs, result.growth_rate_scale());
       result.status = {s.code, fmt::format("pack: {} stage: {}{}", stage_name(stage), s.message, backoffs)};
       m = dem::measure(e);
       break;

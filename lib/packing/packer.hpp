@@ -29,6 +29,7 @@
 #include "particles/material.hpp"
 #include "particles/packing.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -85,6 +86,8 @@ struct PackResult {
   std::int64_t rebuilds = 0;
   /// Times growth went back after a crushed sphere (each halving the growth rate).
   int growth_backoffs = 0;
+  /// The growth rate at the end relative to the law's: 2^-growth_backoffs.
+  Real growth_rate_scale() const { return std::ldexp(1.0, -growth_backoffs); }
   Real wall_seconds = 0.0;
 };
 
