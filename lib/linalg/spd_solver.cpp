@@ -76,8 +76,11 @@ std::string SolveReport::summary() const {
   if (!ordering.empty()) text += fmt::format(" ({})", ordering);
   text += fmt::format(": {}", to_string(status.code));
   if (!status.ok()) text += fmt::format(" ({})", status.message);
-  text += fmt::format(", residual {:.2g} after {} {}", relative_residual, iterations,
-                      used == SolverKind::amg_cg ? "iterations" : "refinement steps");
+  if (std::isnan(relative_residual))
+    text += ", residual not recomputed (the factor's first solve was backward stable)";
+  else
+    text += fmt::format(", residual {:.2g} after {} {}", relative_residual, iterations,
+                        used == SolverKind::amg_cg ? "iterations" : "refinement steps");
   text += fmt::format("; analyse {:.3g} s, factorise {:.3g} s, solve {:.3g} s", analyse_s,
                       factorise_s, solve_s);
   if (factor_bytes > 0) text += fmt::format(", factor {:.1f} MB", factor_bytes / 1e6);

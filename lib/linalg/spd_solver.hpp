@@ -92,7 +92,9 @@ struct SolveReport {
   /// Most recent solve: CG iterations (amg_cg) or refinement steps (cholmod) [-].
   int iterations = 0;
   /// Most recent solve: true relative residual ||b - A x||_2 / ||b||_2 [-], recomputed from
-  /// the matrix (not the recursively updated CG residual); 0 when b = 0.
+  /// the matrix (not the recursively updated CG residual); 0 when b = 0; NaN when not
+  /// recomputed: a cholmod solve with a factor whose first solve was backward stable to
+  /// round-off (the later ones are too).
   double relative_residual = 0.0;
   /// Wall-clock time of the most recent analyse() [s]: ordering and symbolic factorisation
   /// (cholmod), pattern checks only (amg_cg).

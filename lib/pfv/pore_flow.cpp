@@ -60,8 +60,65 @@ struct PoreFlow::Impl {
   bool have_face = false;
   std::vector<std::uint8_t> unknown;
   std::vector<Real> pore_rate, base;
-  Eigen::VectorXd rhs;
+  Eigen::VectorXd rhs, with_base;
+  // What the unknowns and the face conditions fix for every step that keeps them (set_links()):
+  // the links between two unknowns (a, b, g apart: the flux loop of every solve), the links
+  // through which the faces exchange flow, the imposed pressures, the isolated cells.
+  struct FaceLink {
+    std::int32_t a, b, face_a, face_b;  // face_a: the face whose flow a imposed side a carries, or not_imposed
+    Real g;
+  };
+  std::vector<std::int32_t> inner_a, inner_b;
+  std::vector<Real> inner_g;
+  std::vector<FaceLink> face_links;
+  std::vector<Real> fixed;  // imposed pressure per pore (0 elsewhere)
+  bool any_fixed = false;
+  std::vector<std::uint8_t> cell_isolated;
+  std::int64_t n_isolated_cells = 0;
+  Real isolated_void_volume = 0.0;
+  void set_links(const BoundaryConditions& bc);
 };
+
+void PoreFlow::Impl::set_links(const BoundaryConditions& bc) {
+  inner_a.clear();
+  inner_b.clear();
+  inner_g.clear();
+  face_links.clear();
+  for (const Link& l : links) {
+    const bool ua = unknown[static_cast<std::size_t>(l.a)] != 0, ub = unknown[static_cast<std::size_t>(l.b)] != 0;
+    const std::int32_t fa = pore_face[static_cast<std::size_t>(l.a)], fb = pore_face[static_cast<std::size_t>(l.b)];
+    if (ua && ub) {
+      inner_a.push_back(l.a);
+      inner_b.push_back(l.b);
+      inner_g.push_back(l.g);
+      continue;
+    }
+    // From an imposed pore to an unknown, or between two faces (a pore of each face side by
+    // side, in a sample a few pores thick).
+    if (!ua && !ub && (fa == fb || fa == not_imposed || fb == not_imposed)) continue;
+    face_links.push_back({l.a, l.b, ua ? not_imposed : fa, ub ? not_imposed : fb, l.g});
+  }
+  const std::size_t P = pore_walls.size();
+  fixed.assign(P, 0.0);
+  any_fixed = false;
+  for (std::size_t q = 0; q < P; ++q) {
+    const std::int32_t f = pore_face[q];
+    fixed[q] = f == not_imposed ? 0.0 : bc[static_cast<std::size_t>(f)].pressure;
+    any_fixed |= fixed[q] != 0;
+  }
+  const std::size_t n = mesh.n_cells();
+  cell_isolated.resize(n);
+  n_isolated_cells = 0;
+  isolated_void_volume = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool iso = !reached[static_cast<std::size_t>(pore_of_cell[k])];
+    cell_isolated[k] = iso ? 1 : 0;
+    if (iso) {
+      ++n_isolated_cells;
+      isolated_void_volume += geometry.void_volume[k];
+    }
+  }
+}
 
 PoreFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
                        const linalg::SolverParams& p)
@@ -239,13 +296,10 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   if (!same_system || !same_faces) {
     m.unknown.resize(P);
     for (std::size_t q = 0; q < P; ++q) m.unknown[q] = face[q] == not_imposed && reached[q];
+    m.set_links(bc);
   }
   const std::vector<std::uint8_t>& unknown = m.unknown;
   auto is_unknown = [&](std::int32_t q) { return unknown[static_cast<std::size_t>(q)] != 0; };
-  auto fixed_pressure = [&](std::int32_t q) {
-    const std::int32_t f = face[static_cast<std::size_t>(q)];
-    return f == not_imposed ? 0.0 : bc[static_cast<std::size_t>(f)].pressure;
-  };
 
   // The unknowns are x = p - base: base is the imposed pressure of imposed pores, the previous
   // pressure of unknown pores of a compressible fluid (x is then the increment, which the
@@ -255,12 +309,8 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   if (!terms.volume_rate.empty())
     for (std::size_t k = 0; k < n; ++k) pore_rate[static_cast<std::size_t>(m.pore_of_cell[k])] += terms.volume_rate[k];
   std::vector<Real>& base = m.base;
-  base.resize(P);
-  bool any_base = false;
-  for (std::size_t q = 0; q < P; ++q) {
-    base[q] = fixed_pressure(static_cast<std::int32_t>(q));
-    any_base |= base[q] != 0;
-  }
+  bool any_base = m.any_fixed;
+  if (any_base || compressible) base = m.fixed;
   if (compressible)  // a pore's cells share one pressure: take its first cell's
     for (std::size_t k = n; k-- > 0;) {
       const auto q = static_cast<std::size_t>(m.pore_of_cell[k]);
@@ -272,10 +322,12 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   Eigen::VectorXd& rhs = m.rhs;
   rhs.setZero(static_cast<Eigen::Index>(P));
   FlowSolution out;
+  Real isolated_rate = 0.0;
   for (std::size_t q = 0; q < P; ++q) {
     if (is_unknown(static_cast<std::int32_t>(q))) rhs[static_cast<Eigen::Index>(q)] = -pore_rate[q];
-    else if (face[q] == not_imposed) out.isolated_volume_rate += pore_rate[q];
+    else if (face[q] == not_imposed) isolated_rate += pore_rate[q];
   }
+  out.isolated_volume_rate = isolated_rate;
   if (any_base)  // all base 0: no drops
   for (const Link& l : m.links) {
     const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
@@ -320,24 +372,21 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   Eigen::VectorXd& x = m.pressure;  // the last solution: warm start of an iterative backend
   if (Status s = m.solver->solve(rhs, x); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
   if (!x.allFinite()) throw RunError("pore flow: the pressure solution is not finite");
-  Eigen::VectorXd p = x;
-  for (std::size_t q = 0; q < P; ++q) p[static_cast<Eigen::Index>(q)] += base[q];
+  Eigen::VectorXd& with_base = m.with_base;
+  if (any_base) {
+    with_base.resize(x.size());
+    for (std::size_t q = 0; q < P; ++q) with_base[static_cast<Eigen::Index>(q)] = x[static_cast<Eigen::Index>(q)] + base[q];
+  }
+  const Eigen::VectorXd& p = any_base ? with_base : x;
 
   clock.restart();
   out.solver = m.solver->report();
   out.n_unknowns = static_cast<std::int64_t>(P);
   out.cell_pressure.resize(n);
-  out.isolated.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::int32_t q = m.pore_of_cell[k];
-    const bool iso = !reached[static_cast<std::size_t>(q)];
-    out.isolated[k] = iso ? 1 : 0;
-    out.cell_pressure[k] = iso ? 0.0 : p[q];
-    if (iso) {
-      ++out.n_isolated_cells;
-      out.isolated_void_volume += m.geometry.void_volume[k];
-    }
-  }
+  out.isolated = m.cell_isolated;
+  out.n_isolated_cells = m.n_isolated_cells;
+  out.isolated_void_volume = m.isolated_void_volume;
+  for (std::size_t k = 0; k < n; ++k) out.cell_pressure[k] = m.cell_isolated[k] ? 0.0 : p[m.pore_of_cell[k]];
   if (terms.throat_fluxes) {
     out.throat_flux.resize(m.geometry.throats.size());
     for (std::size_t t = 0; t < m.geometry.throats.size(); ++t) {
@@ -349,27 +398,36 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   // Face flows and the mass balance of the unknowns. The scale of the balance is the total
   // flow through the links and faces of the unknowns (each counted once) plus the sources.
   Real scale = 0.0;
-  for (const Link& l : m.links) {
-    const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
-    const std::int32_t fa = face[static_cast<std::size_t>(l.a)], fb = face[static_cast<std::size_t>(l.b)];
-    // Links between unknowns, from an imposed pore to an unknown, or between two faces (a
-    // pore of each face side by side, in a sample a few pores thick).
-    if (!ua && !ub && (fa == fb || fa == not_imposed || fb == not_imposed)) continue;
+  {
+    // Four partial sums: one would chain every addition on the last (the loop's whole cost).
+    Real part[4] = {0.0, 0.0, 0.0, 0.0};
+    const std::size_t links = m.inner_g.size();
+    std::size_t i = 0;
+    for (; i + 4 <= links; i += 4)
+      for (std::size_t j = 0; j < 4; ++j)
+        part[j] += std::abs(m.inner_g[i + j] * (p[m.inner_a[i + j]] - p[m.inner_b[i + j]]));
+    for (; i < links; ++i) part[0] += std::abs(m.inner_g[i] * (p[m.inner_a[i]] - p[m.inner_b[i]]));
+    scale = (part[0] + part[1]) + (part[2] + part[3]);
+  }
+  for (const Impl::FaceLink& l : m.face_links) {
     const double q_ab = l.g * (p[l.a] - p[l.b]);
     scale += std::abs(q_ab);
-    if (!ua && fa != not_imposed) out.face_inflow[static_cast<std::size_t>(fa)] += q_ab;
-    if (!ub && fb != not_imposed) out.face_inflow[static_cast<std::size_t>(fb)] -= q_ab;
+    if (l.face_a != not_imposed) out.face_inflow[static_cast<std::size_t>(l.face_a)] += q_ab;
+    if (l.face_b != not_imposed) out.face_inflow[static_cast<std::size_t>(l.face_b)] -= q_ab;
   }
+  Real volume_rate = 0.0, storage_rate = 0.0;  // locals: sums into `out` would go through memory
   for (std::size_t q = 0; q < P; ++q) {
     if (!is_unknown(static_cast<std::int32_t>(q))) continue;
-    out.volume_rate += pore_rate[q];
+    volume_rate += pore_rate[q];
     scale += std::abs(pore_rate[q]);
     if (compressible) {
       const Real s = m.storage[q] * x[static_cast<Eigen::Index>(q)];
-      out.storage_rate += s;
+      storage_rate += s;
       scale += std::abs(s);
     }
   }
+  out.volume_rate = volume_rate;
+  out.storage_rate = storage_rate;
   for (Real q : out.face_inflow) out.net_inflow += q;
   out.mass_balance_error = scale > 0 ? std::abs(out.net_inflow - out.volume_rate - out.storage_rate) / scale : 0.0;
   out.flux_s = clock.seconds();

@@ -263,3 +263,33 @@ TEST_CASE("linalg: a backward-stable direct solve is not refined", "[linalg]") {
   CHECK(solver->report().iterations == 0);
   CHECK(relative_residual(A, b, x) <= 1e-14);
 }
+
+TEST_CASE("linalg: a factor's later solves skip the residual once its first was backward stable",
+          "[linalg]") {
+  // The residual (a product with A) is recomputed for the first solve of each factorisation
+  // only, when that one is backward stable to 4 eps (the sweeps' backward error is bounded by
+  // the factor, not by b); the later solves report NaN, and are as accurate.
+  const SparseMatrix A = grid_laplacian(16, 16, 16);
+  SolverParams p;
+  p.kind = SolverKind::cholmod;
+  auto solver = SpdSolver::create(p, A.rows());
+  Eigen::VectorXd x;
+  for (int factorisation = 0; factorisation < 2; ++factorisation) {
+    REQUIRE(solver->compute(A).ok());
+    for (int seed = 1; seed <= 3; ++seed) {
+      const Eigen::VectorXd y = random_vector(A.rows(), 40 + seed);
+      const Eigen::VectorXd b = A * y;
+      REQUIRE(solver->solve(b, x).ok());
+      INFO("factorisation " << factorisation << ", solve " << seed << ": " << solver->report().summary());
+      if (seed == 1) {
+        CHECK(solver->report().relative_residual <= 1e-14);
+        CHECK_THAT(solver->report().summary(), Catch::Contains("residual") && !Catch::Contains("not recomputed"));
+      } else {
+        CHECK(std::isnan(solver->report().relative_residual));
+        CHECK_THAT(solver->report().summary(), Catch::Contains("residual not recomputed"));
+      }
+      CHECK(relative_residual(A, b, x) <= 1e-14);
+      CHECK((x - y).norm() / y.norm() <= 1e-12);
+    }
+  }
+}
