@@ -67,12 +67,20 @@ void apply_force_operator(const FluidForceOperator& op, std::span<const Real> p,
   // ~20 terms per sphere: threads only pay for themselves on large samples.
 #pragma omp parallel for schedule(static) if (n >= 10000)
   for (std::size_t i = 0; i < n; ++i) {
-    Vec3 f = Vec3::Zero();
-    for (auto e = op.first[i]; e < op.first[i + 1]; ++e) {
+    // Two partial sums, even and odd terms: one would chain all ~20 additions on each other,
+    // which set half of this loop's time.
+    Vec3 f0 = Vec3::Zero(), f1 = Vec3::Zero();
+    auto term = [&](std::int64_t e) {
       const FluidForceOperator::Term& t = op.terms[static_cast<std::size_t>(e)];
-      f += (p[static_cast<std::size_t>(t.cell_a)] - p[static_cast<std::size_t>(t.cell_b)]) * t.coefficient;
+      return ((p[static_cast<std::size_t>(t.cell_a)] - p[static_cast<std::size_t>(t.cell_b)]) * t.coefficient).eval();
+    };
+    auto e = op.first[i];
+    for (; e + 1 < op.first[i + 1]; e += 2) {
+      f0 += term(e);
+      f1 += term(e + 1);
     }
-    sphere_force[i] = f;
+    if (e < op.first[i + 1]) f0 += term(e);
+    sphere_force[i] = f0 + f1;
   }
   wall_force.fill(0.0);
   for (const FluidForceOperator::WallTerm& t : op.wall_terms)
