@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 
 namespace p2f::dem {
@@ -227,7 +228,12 @@ void DemEngine::set_drag_rate(Real lambda) {
 
 Real DemEngine::stable_time_step() const {
   const Real critical = critical_time_step();
-  const Real zeta = 0.5 * drag_rate_ * critical;  // lambda / (2 omega), omega = 1 / critical
+  // The contacts' frequency is at most omega = sqrt(2) / critical (Gershgorin: a sphere's
+  // stiffness row sums to 2 sum K), where leapfrog with the drag is stable below
+  // L = (2 / omega)(sqrt(1 + zeta^2) - zeta), zeta = lambda / (2 omega). The stable step is
+  // L / sqrt(2): the same margin on the drag as critical keeps on the contacts (it is L / sqrt(2)
+  // without drag), so the automatic step is time_step_safety x that with or without a fluid.
+  const Real zeta = drag_rate_ * critical / (2.0 * std::numbers::sqrt2);
   return critical * (std::sqrt(1.0 + zeta * zeta) - zeta);
 }
 

@@ -97,12 +97,15 @@ class DemEngine {
   /// Declares the largest rate lambda = c / m [1/s] of the velocity-proportional external
   /// forces the caller applies explicitly (the fluid's drag in the coupled cycle), >= 0. The
   /// leapfrog step of a sphere with contact frequency omega and drag rate lambda is stable below
-  /// (2 / omega)(sqrt(1 + zeta^2) - zeta), zeta = lambda / (2 omega); stable_time_step() and the
-  /// automatic time step shrink accordingly.
+  /// L = (2 / omega)(sqrt(1 + zeta^2) - zeta), zeta = lambda / (2 omega); stable_time_step() and
+  /// the automatic time step shrink accordingly.
   void set_drag_rate(Real lambda);
   Real drag_rate() const { return drag_rate_; }
-  /// Critical step with the drag [s]: critical_time_step() x (sqrt(1 + zeta^2) - zeta); equal to
-  /// it without drag (the automatic step is time_step_safety x this).
+  /// Critical step with the drag [s]: L / sqrt(2) with omega = sqrt(2) / critical_time_step()
+  /// (the Gershgorin bound of the contacts' frequency), i.e. critical_time_step() x (sqrt(1 +
+  /// zeta^2) - zeta) with zeta = lambda critical / (2 sqrt(2)): the same margin 1 / sqrt(2) on
+  /// the drag's limit as on the contacts'; equal to critical_time_step() without drag (the
+  /// automatic step is time_step_safety x this).
   Real stable_time_step() const;
   /// Outward normal force on each wall from outside the DEM, e.g. the fluid pressure [N]; added
   /// to the spheres' force on the wall for its servo and its stress.

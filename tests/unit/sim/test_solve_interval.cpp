@@ -7,6 +7,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <numbers>
+
 using namespace p2f;
 
 namespace {
@@ -65,11 +68,12 @@ TEST_CASE("coupled step: a fixed step above the coupled stable step is refused w
   dem::DemParams dp;
   dp.threads = 1;
   dem::DemEngine probe(p.spheres, p.box, {}, dp);
-  // Stable for the contacts alone (the dry run would take it), not with a viscous fluid's drag.
+  // Stable for the contacts alone (the dry run would take it), not with a viscous fluid's drag
+  // (5 Pa s: zeta ~ 1; at 0.5 Pa s these loose beads keep 0.9 of the contact step).
   dp.time_step = 0.9 * probe.critical_time_step();
   dem::DemEngine e(p.spheres, p.box, {}, dp);
   pfv::FlowParams fp;
-  fp.viscosity = 0.5;
+  fp.viscosity = 5.0;
   sim::CouplingParams cp;
   cp.solve_interval = 1;
   sim::CoupledFlow flow(fp, cp, {});
@@ -91,4 +95,26 @@ TEST_CASE("coupled step: a fixed step above the coupled stable step is refused w
   water.set_conditions(bc);
   dem::DemEngine w(p.spheres, p.box, {}, dp);
   CHECK_NOTHROW(water.before_step(w));
+}
+
+TEST_CASE("coupled step: the stable step keeps the contacts' margin on the drag's limit", "[sim][coupling]") {
+  // stable_time_step() = L / sqrt(2), L the leapfrog limit (2 / omega)(sqrt(1 + zeta^2) - zeta)
+  // at the Gershgorin bound omega = sqrt(2) / critical: critical without drag, sqrt(2) / lambda
+  // (1 / sqrt(2) of the drag's own limit 2 / lambda) when the drag dominates.
+  const particles::Packing p = loose();
+  dem::DemParams dp;
+  dp.threads = 1;
+  dem::DemEngine e(p.spheres, p.box, {}, dp);
+  const Real critical = e.critical_time_step();
+  CHECK(e.stable_time_step() == critical);
+  for (const Real lambda_critical : {0.1, 1.0, 10.0, 1e4}) {
+    const Real lambda = lambda_critical / critical;
+    e.set_drag_rate(lambda);
+    const Real omega = std::numbers::sqrt2 / critical, zeta = lambda / (2 * omega);
+    const Real limit = (2 / omega) * (std::sqrt(1 + zeta * zeta) - zeta);
+    INFO("lambda critical = " << lambda_critical);
+    CHECK(e.stable_time_step() == Approx(limit / std::numbers::sqrt2).epsilon(1e-12));
+    CHECK(e.time_step() == Approx(dp.time_step_safety * e.stable_time_step()).epsilon(1e-15));
+  }
+  CHECK(e.stable_time_step() * 1e4 / critical == Approx(std::numbers::sqrt2).epsilon(1e-3));
 }
