@@ -32,6 +32,7 @@ cases=(
   "safety_0.7|dem.time_step_safety|0.7||0.7"
   "safety_0.8|dem.time_step_safety|0.8||0.8"
   "safety_0.9|dem.time_step_safety|0.9||0.9"
+  "safety_1|dem.time_step_safety|1||1.0"
   "solve_1|coupling.solve_interval|1|s/^  remesh_displacement:.*/&\\n  solve_interval: 1/|0.5"
   "bulk_2.2GPa|coupling.bulk_modulus|2.2e9|s/^  bulk_modulus:.*/  bulk_modulus: 2.2 GPa/|0.5"
   "bulk_10MPa|coupling.bulk_modulus|1e7|s/^  bulk_modulus:.*/  bulk_modulus: 10 MPa/|0.5"
