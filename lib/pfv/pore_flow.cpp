@@ -308,17 +308,18 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   pore_rate.assign(P, 0.0);
   if (!terms.volume_rate.empty())
     for (std::size_t k = 0; k < n; ++k) pore_rate[static_cast<std::size_t>(m.pore_of_cell[k])] += terms.volume_rate[k];
-  std::vector<Real>& base = m.base;
   bool any_base = m.any_fixed;
-  if (any_base || compressible) base = m.fixed;
-  if (compressible)  // a pore's cells share one pressure: take its first cell's
+  if (compressible) {  // a pore's cells share one pressure: take its first cell's
+    m.base = m.fixed;
     for (std::size_t k = n; k-- > 0;) {
       const auto q = static_cast<std::size_t>(m.pore_of_cell[k]);
       if (is_unknown(static_cast<std::int32_t>(q))) {
-        base[q] = terms.previous_pressure[k];
-        any_base |= base[q] != 0;
+        m.base[q] = terms.previous_pressure[k];
+        any_base |= m.base[q] != 0;
       }
     }
+  }
+  const std::vector<Real>& base = compressible ? m.base : m.fixed;
   Eigen::VectorXd& rhs = m.rhs;
   rhs.setZero(static_cast<Eigen::Index>(P));
   FlowSolution out;

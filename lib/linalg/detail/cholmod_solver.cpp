@@ -415,8 +415,7 @@ SolveOutcome CholmodSolver::solve_impl(const Eigen::VectorXd& b, Eigen::VectorXd
   // not tried when x is already backward stable to a few units of round-off (refinement in the
   // same precision cannot do better, and the coupled right-hand sides, small against A x, would
   // otherwise pay two more solves each: 3 x the cost of a step's solve).
-  if (out.relative_residual <= params().relative_tolerance || backward_error(x) <= refinement_floor)
-    verified_ = backward_error(x) <= refinement_floor;
+  verified_ = backward_error(x) <= refinement_floor;  // the later solves skip the residual
   while (out.relative_residual > params().relative_tolerance &&
          out.iterations < params().max_refinement_steps && backward_error(x) > refinement_floor) {
     solve_into(residual_, correction_);
