@@ -7,23 +7,25 @@
 /// analyse (indices) and per factorise (values), O(nnz(A)), negligible beside the factorisation;
 /// the copy also serves the residual checks of solve().
 ///
-/// Back-substitution: our own supernodal forward and backward sweeps over CHOLMOD's factor (Eigen
-/// kernels on each supernode's dense block) instead of cholmod_solve2, whose BLAS calls per
-/// supernode (dtrsv, dgemv, each taking OpenBLAS's buffer lock) cost more than the arithmetic
-/// on the small supernodes of pore meshes: measured 3 x faster on 5 700 unknowns. Same
-/// operations in the same order for a given factor, so deterministic; tested against
-/// cholmod_solve2 to round-off.
+/// Back-substitution: our own supernodal forward and backward sweeps over CHOLMOD's factor
+/// (supernodal_sweeps.hpp) instead of cholmod_solve2, whose BLAS calls per supernode (dtrsv,
+/// dgemv, each taking OpenBLAS's buffer lock) cost more than the arithmetic on the small
+/// supernodes of pore meshes: measured 3 x faster on 5 700 unknowns. Same operations in the
+/// same order for a given factor, so deterministic; tested against cholmod_solve2 to round-off.
 
 #include "core/error.hpp"
 #include "linalg/detail/backends.hpp"
 #include "linalg/detail/blas.hpp"
 #include "linalg/detail/solver_base.hpp"
+#include "linalg/detail/supernodal_sweeps.hpp"
 
 #include <Eigen/Dense>
 #include <cholmod.h>
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -32,6 +34,7 @@ namespace p2f::linalg::detail {
 namespace {
 
 using Long = SuiteSparse_long;
+static_assert(std::is_same_v<Long, std::int64_t>, "SupernodalFactor views CHOLMOD's index arrays as std::int64_t");
 
 /// cholmod_common, started and finished with the object.
 struct Common {
@@ -186,7 +189,9 @@ class CholmodSolver final : public SolverBase {
   bool verified_ = false;          // the factor's first solve was backward stable (see solve_impl)
   Eigen::VectorXd residual_;     // work vectors of solve()
   Eigen::VectorXd correction_;
-  Eigen::VectorXd work_, gather_;
+  SupernodalFactor sweep_factor_;  // view of factor_ for our sweeps (set by factorise_impl)
+  SweepWorkspace sweeps_;
+  bool sweeps_ready_ = false;      // factor_ is supernodal LL' and real: our sweeps apply
 };
 
 cholmod_sparse CholmodSolver::lower_view() {
@@ -242,6 +247,7 @@ Status CholmodSolver::factorise_impl(const SparseMatrix& A) {
   }
   set_blas_threads(params().threads);
   verified_ = false;
+  sweeps_ready_ = false;
   cholmod_sparse view = lower_view();
   const int ok = cholmod_l_factorize(&view, factor_.get(), &common_.c);
   const int status = common_.c.status;
@@ -273,6 +279,15 @@ Status CholmodSolver::factorise_impl(const SparseMatrix& A) {
                     "is round-off ({:.2g} of its diagonal entry < 10 n eps = {:.2g}); a cluster "
                     "without imposed pressure?",
                     column, pivot, singular_threshold(factor_->n)));
+  const cholmod_factor& L = *factor_;
+  if (L.is_super && L.is_ll && L.xtype == CHOLMOD_REAL) {
+    sweep_factor_ = SupernodalFactor{static_cast<std::int64_t>(L.n), static_cast<std::int64_t>(L.nsuper),
+                                     static_cast<const std::int64_t*>(L.Perm), static_cast<const std::int64_t*>(L.super),
+                                     static_cast<const std::int64_t*>(L.pi), static_cast<const std::int64_t*>(L.px),
+                                     static_cast<const std::int64_t*>(L.s), static_cast<const double*>(L.x)};
+    prepare_sweeps(sweep_factor_, sweeps_);
+    sweeps_ready_ = true;
+  }
   return Status::success();
 }
 
@@ -286,82 +301,9 @@ long long CholmodSolver::factor_bytes() const {
          3 * (nsuper + 1) * 8 + 2 * n * 8;
 }
 
-/// x = A^-1 b for A(p, p) = L L' with a supernodal LL' factor L (CHOLMOD's layout: supernode s
-/// has columns super[s]..super[s+1]-1 and a column-major block of pi[s+1]-pi[s] rows at
-/// x + px[s], its row indices at s + pi[s], the diagonal block first). `w`: work vector.
-void supernodal_solve(const cholmod_factor& L, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& w,
-                      Eigen::VectorXd& gather) {
-  const auto n = static_cast<Eigen::Index>(L.n);
-  const auto* perm = static_cast<const Long*>(L.Perm);
-  const auto* super = static_cast<const Long*>(L.super);
-  const auto* pi = static_cast<const Long*>(L.pi);
-  const auto* px = static_cast<const Long*>(L.px);
-  const auto* rows = static_cast<const Long*>(L.s);
-  const auto* values = static_cast<const double*>(L.x);
-  using Block = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
-  w.resize(n);
-  for (Eigen::Index k = 0; k < n; ++k) w[k] = b[perm ? perm[k] : k];
-  const auto nsuper = static_cast<Eigen::Index>(L.nsuper);
-  // Supernodes of up to small_supernode columns (74 % of a pore mesh's have 1 to 8)
-  // take plain loops, column by column: Eigen's kernels cost more to set up than such a block
-  // holds work (8 rather than 4 or 16: 6 % and 2 % faster whole coupled runs).
-  constexpr Eigen::Index small_supernode = 8;
-  for (Eigen::Index sn = 0; sn < nsuper; ++sn) {  // L z = P b
-    const Eigen::Index k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn];
-    if (ncol <= small_supernode) {
-      const double* column = values + px[sn];
-      const Long* r = rows + pi[sn];
-      for (Eigen::Index j = 0; j < ncol; ++j, column += nrow) {
-        const double zj = w[k1 + j] / column[j];
-        w[k1 + j] = zj;
-        for (Eigen::Index i = j + 1; i < ncol; ++i) w[k1 + i] -= column[i] * zj;
-        for (Eigen::Index i = ncol; i < nrow; ++i) w[r[i]] -= column[i] * zj;
-      }
-      continue;
-    }
-    const Block block(values + px[sn], nrow, ncol, Eigen::OuterStride<>(nrow));
-    auto z = w.segment(k1, ncol);
-    block.topRows(ncol).triangularView<Eigen::Lower>().solveInPlace(z);
-    const Eigen::Index below = nrow - ncol;
-    if (below == 0) continue;
-    if (gather.size() < below) gather.resize(below);  // grown, never shrunk: no allocation per supernode
-    auto g = gather.head(below);
-    g.noalias() = block.bottomRows(below) * z;
-    const Long* r = rows + pi[sn] + ncol;
-    for (Eigen::Index i = 0; i < below; ++i) w[r[i]] -= g[i];
-  }
-  for (Eigen::Index sn = nsuper; sn-- > 0;) {  // L' y = z
-    const Eigen::Index k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn];
-    if (ncol <= small_supernode) {
-      const Long* r = rows + pi[sn];
-      for (Eigen::Index j = ncol; j-- > 0;) {
-        const double* column = values + px[sn] + j * nrow;
-        double yj = w[k1 + j];
-        for (Eigen::Index i = ncol; i < nrow; ++i) yj -= column[i] * w[r[i]];
-        for (Eigen::Index i = j + 1; i < ncol; ++i) yj -= column[i] * w[k1 + i];
-        w[k1 + j] = yj / column[j];
-      }
-      continue;
-    }
-    const Block block(values + px[sn], nrow, ncol, Eigen::OuterStride<>(nrow));
-    auto y = w.segment(k1, ncol);
-    const Eigen::Index below = nrow - ncol;
-    if (below > 0) {
-      if (gather.size() < below) gather.resize(below);
-      auto g = gather.head(below);
-      const Long* r = rows + pi[sn] + ncol;
-      for (Eigen::Index i = 0; i < below; ++i) g[i] = w[r[i]];
-      y.noalias() -= block.bottomRows(below).transpose() * g;
-    }
-    block.topRows(ncol).triangularView<Eigen::Lower>().transpose().solveInPlace(y);
-  }
-  x.resize(n);
-  for (Eigen::Index k = 0; k < n; ++k) x[perm ? perm[k] : k] = w[k];
-}
-
 void CholmodSolver::solve_into(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  if (factor_->is_super && factor_->is_ll && factor_->xtype == CHOLMOD_REAL) {
-    supernodal_solve(*factor_, b, x, work_, gather_);
+  if (sweeps_ready_) {
+    supernodal_solve(sweep_factor_, sweeps_, b, x);
     return;
   }
   cholmod_dense rhs{};
