@@ -210,7 +210,10 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
       break;
     }
   }
-  record(result.history, m, stage, mu, growth_factor);
+  // The final state, unless the loop has just recorded this very step (a stop on a history
+  // step would otherwise give two rows of the same step).
+  const std::vector<double>& recorded = result.history["step"];
+  if (recorded.empty() || recorded.back() != static_cast<double>(m.step)) record(result.history, m, stage, mu, growth_factor);
   result.final_measures = m;
   result.growth_factor = growth_factor;
   result.steps = e.step_count();

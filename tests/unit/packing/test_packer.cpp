@@ -98,6 +98,22 @@ TEST_CASE("pack: the same seed gives the same packing, whatever the thread count
   CHECK(other.packing.spheres.position != a.packing.spheres.position);
 }
 
+TEST_CASE("pack: the history holds each step once, the final one included", "[pack][slow]") {
+  // The packer measures every 50 steps, so with a history row every 50 steps the last step is
+  // always a history step: the final state must not be recorded a second time (found when a
+  // -march=native build's trajectory ended on a multiple of 100 in the back-off test below).
+  packing::PackParams p;
+  p.target_porosity = 0.45;
+  p.history_interval = 50;
+  const packing::PackResult r = packing::pack(cloud(300, -1.0, 9), particles::Material{}, dem::DemParams{}, p);
+  REQUIRE(r.status.ok());
+  const std::vector<double>& steps = r.history.at("step");
+  REQUIRE(steps.size() >= 2);
+  CHECK(std::adjacent_find(steps.begin(), steps.end(), std::greater_equal<double>()) == steps.end());
+  CHECK(steps.back() == Approx(static_cast<double>(r.steps)));
+  for (const auto& [name, column] : r.history) CHECK(column.size() == steps.size());
+}
+
 TEST_CASE("pack: an unreachable porosity stops with friction zero and says what was reached", "[pack][slow]") {
   const packing::PackResult r = run(cloud(400, -1.0), 0.25);
   CHECK(r.status.code == StatusCode::not_converged);
