@@ -19,14 +19,14 @@
 #include "linalg/detail/solver_base.hpp"
 #include "linalg/detail/supernodal_sweeps.hpp"
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 #include <cholmod.h>
 #include <fmt/format.h>
 
 #include <cstdint>
 #include <limits>
-#include <type_traits>
 #include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 

@@ -12,9 +12,8 @@ using Index = std::int64_t;
 /// Single-column supernodes (37 % of a pore mesh's, 0.4 % of its factor) run a plain loop on
 /// the work vector; the wider ones are copied to a dense block and swept in blocks of
 /// `sweep_block` columns. Measured on the 5 668-unknown factor of config/oedometer.yaml, one
-/// thread: 8 (the plain loops up to 8 columns, as before) 222-228 us per solve, 1 162-190 us,
-/// 0 172-198 us.
-constexpr Index small_supernode = 1;
+/// thread: plain loops up to 8 columns (as before) 222-228 us per solve, for single columns
+/// only 162-190 us, none 172-198 us.
 constexpr Index sweep_block = 4;
 
 /// Forward sweep of columns [j0, j0 + B) of a supernode gathered in t (nrow rows, the diagonal
@@ -108,13 +107,10 @@ void supernodal_solve(const SupernodalFactor& L, SweepWorkspace& work, const Eig
     const double* column = L.values + L.px[sn];
     const Index* r = L.rows + L.pi[sn];
     const double* inverse = inverse_diagonal + k1;
-    if (ncol <= small_supernode) {
-      for (Index j = 0; j < ncol; ++j, column += nrow) {
-        const double zj = w[k1 + j] * inverse[j];
-        w[k1 + j] = zj;
-        for (Index i = j + 1; i < ncol; ++i) w[k1 + i] -= column[i] * zj;
-        for (Index i = ncol; i < nrow; ++i) w[r[i]] -= column[i] * zj;
-      }
+    if (ncol == 1) {
+      const double z = w[k1] * inverse[0];
+      w[k1] = z;
+      for (Index i = 1; i < nrow; ++i) w[r[i]] -= column[i] * z;
       continue;
     }
     std::copy(w + k1, w + k1 + ncol, t);
@@ -129,14 +125,10 @@ void supernodal_solve(const SupernodalFactor& L, SweepWorkspace& work, const Eig
     const double* values = L.values + L.px[sn];
     const Index* r = L.rows + L.pi[sn];
     const double* inverse = inverse_diagonal + k1;
-    if (ncol <= small_supernode) {
-      for (Index j = ncol; j-- > 0;) {
-        const double* column = values + j * nrow;
-        double yj = w[k1 + j];
-        for (Index i = ncol; i < nrow; ++i) yj -= column[i] * w[r[i]];
-        for (Index i = j + 1; i < ncol; ++i) yj -= column[i] * w[k1 + i];
-        w[k1 + j] = yj * inverse[j];
-      }
+    if (ncol == 1) {
+      double y = w[k1];
+      for (Index i = 1; i < nrow; ++i) y -= values[i] * w[r[i]];
+      w[k1] = y * inverse[0];
       continue;
     }
     std::copy(w + k1, w + k1 + ncol, t);

@@ -38,7 +38,7 @@ struct SupernodalFactor {
 
 /// Work space of the sweeps, kept between solves with the same factor.
 struct SweepWorkspace {
-  std::vector<double> inverse_diagonal;  ///< 1 / L(j, j), set by prepare()
+  std::vector<double> inverse_diagonal;  ///< 1 / L(j, j), set by prepare_sweeps()
   std::vector<double> w;                 ///< permuted right-hand side, then solution
   std::vector<double> block;             ///< one supernode's rows
 };
