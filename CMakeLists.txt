@@ -7,6 +7,7 @@ option(P2F_BUILD_BENCHMARKS "Build the benchmarks" OFF)
 option(P2F_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 set(P2F_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address;undefined")
 option(P2F_WERROR "Treat warnings as errors" OFF)
+option(P2F_NATIVE "Optimise for the building machine's CPU (-march=native); OFF for portable binaries" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +21,18 @@ find_program(P2F_CCACHE ccache)
 if(P2F_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${P2F_CCACHE})
   set(CMAKE_C_COMPILER_LAUNCHER ${P2F_CCACHE})
+endif()
+
+# The whole project (tests included) with the same instruction set: the sweeps, contact
+# loops and operators use the CPU's vector width and FMA (on the 2-core EPYC reference VM a
+# coupled oedometer step is ~10 % faster than with the x86-64 baseline). Results then differ
+# from a baseline build at round-off, never between runs of one build.
+if(P2F_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native P2F_HAVE_MARCH_NATIVE)
+  if(P2F_HAVE_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

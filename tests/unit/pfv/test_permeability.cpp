@@ -83,6 +83,10 @@ TEST_CASE("pfv: both solvers give the same permeability", "[pfv]") {
 TEST_CASE("pfv: K is independent of dp and of the viscosity while Q scales as dp / mu",
           "[pfv]") {
   // K = mu Q L / (S dp): Q is proportional to dp / mu, so K depends on neither.
+  // Tolerance 1e-10: another mu rescales every conductance with a rounding of its own, so the
+  // two systems differ by eps per entry and their solutions by up to kappa eps (kappa ~1e4-1e5
+  // for conductances over three decades); measured 7e-13 (x86-64 baseline) and 1.9e-12
+  // (-march=native, FMA). A K that depended on dp or mu at all would be off by far more.
   const auto p = bidisperse_cloud(500, 3);
   PermeameterParams a, b;
   b.pressure_drop = 1234.5;
@@ -91,14 +95,14 @@ TEST_CASE("pfv: K is independent of dp and of the viscosity while Q scales as dp
   const double K0 = permeabilities(p, water, a, linalg::SolverKind::cholmod, {2})[0].K;
   const auto r_dp = permeabilities(p, water, b, linalg::SolverKind::cholmod, {2})[0];
   const auto r_mu = permeabilities(p, oil, a, linalg::SolverKind::cholmod, {2})[0];
-  CHECK(r_dp.K == Approx(K0).epsilon(1e-12));
-  CHECK(r_mu.K == Approx(K0).epsilon(1e-12));
+  CHECK(r_dp.K == Approx(K0).epsilon(1e-10));
+  CHECK(r_mu.K == Approx(K0).epsilon(1e-10));
   // The flow rate itself scales as dp / mu.
   const double Q0 = permeabilities(p, water, a, linalg::SolverKind::cholmod, {2})[0].inflow;
-  CHECK(r_dp.inflow == Approx(Q0 * 1234.5).epsilon(1e-12));
-  CHECK(r_mu.inflow == Approx(Q0 * 1e-3 / 0.37).epsilon(1e-12));
+  CHECK(r_dp.inflow == Approx(Q0 * 1234.5).epsilon(1e-10));
+  CHECK(r_mu.inflow == Approx(Q0 * 1e-3 / 0.37).epsilon(1e-10));
   // The hydraulic conductivity k = K rho g / mu is inversely proportional to mu.
-  CHECK(r_mu.hydraulic_conductivity == Approx(K0 * 1000 * 9.81 / 0.37).epsilon(1e-12));
+  CHECK(r_mu.hydraulic_conductivity == Approx(K0 * 1000 * 9.81 / 0.37).epsilon(1e-10));
 }
 
 TEST_CASE("pfv: a homothety by 10 multiplies K by 100 and leaves K* unchanged", "[pfv]") {
