@@ -23,6 +23,16 @@ struct Link {
 
 constexpr std::int32_t not_imposed = -1;
 
+/// Whether every entry is finite, in one vectorised pass (Eigen's allFinite() stops at the
+/// first bad entry, which keeps its loop scalar): x * 0 is 0 for a finite x, NaN otherwise.
+bool all_finite(const Eigen::VectorXd& x) {
+  Real sum = 0.0;
+  const Real* v = x.data();
+#pragma omp simd reduction(+ : sum)
+  for (Eigen::Index i = 0; i < x.size(); ++i) sum += v[i] * 0.0;
+  return sum == 0.0;
+}
+
 }  // namespace
 
 struct PoreFlow::Impl {
@@ -30,6 +40,7 @@ struct PoreFlow::Impl {
   const PoreGeometry& geometry;
   linalg::SolverParams solver_params;
   std::vector<std::int32_t> pore_of_cell;   // dense pore index per cell
+  bool pores_are_cells = false;             // pore_of_cell[k] == k: no merged cells
   std::vector<std::uint8_t> pore_walls;     // walls touched by each pore
   std::vector<Link> links;
   std::vector<std::vector<std::int32_t>> adjacency;  // links per pore
@@ -133,6 +144,7 @@ PoreFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
     if (dense[root] < 0) dense[root] = next++;
     pore_of_cell[k] = dense[root];
   }
+  pores_are_cells = static_cast<std::size_t>(next) == n;  // dense numbering in cell order: then k -> k
   pore_walls.assign(static_cast<std::size_t>(next), 0);
   for (std::size_t k = 0; k < n; ++k) pore_walls[static_cast<std::size_t>(pore_of_cell[k])] |= m.cell_walls[k];
   adjacency.resize(static_cast<std::size_t>(next));
@@ -305,9 +317,16 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   // pressure of unknown pores of a compressible fluid (x is then the increment, which the
   // storage term sees without cancellation), 0 otherwise. Identity rows get x = 0.
   std::vector<Real>& pore_rate = m.pore_rate;
-  pore_rate.assign(P, 0.0);
-  if (!terms.volume_rate.empty())
-    for (std::size_t k = 0; k < n; ++k) pore_rate[static_cast<std::size_t>(m.pore_of_cell[k])] += terms.volume_rate[k];
+  if (terms.volume_rate.empty()) {
+    pore_rate.assign(P, 0.0);
+  } else if (m.pores_are_cells) {
+    pore_rate.assign(terms.volume_rate.begin(), terms.volume_rate.end());
+  } else {
+    pore_rate.assign(P, 0.0);
+    Real* rate = pore_rate.data();
+    const std::int32_t* pore = m.pore_of_cell.data();
+    for (std::size_t k = 0; k < n; ++k) rate[pore[k]] += terms.volume_rate[k];
+  }
   bool any_base = m.any_fixed;
   if (compressible) {  // a pore's cells share one pressure: take its first cell's
     m.base = m.fixed;
@@ -372,7 +391,7 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   }
   Eigen::VectorXd& x = m.pressure;  // the last solution: warm start of an iterative backend
   if (Status s = m.solver->solve(rhs, x); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
-  if (!x.allFinite()) throw RunError("pore flow: the pressure solution is not finite");
+  if (!all_finite(x)) throw RunError("pore flow: the pressure solution is not finite");
   Eigen::VectorXd& with_base = m.with_base;
   if (any_base) {
     with_base.resize(x.size());
@@ -387,7 +406,14 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   out.isolated = m.cell_isolated;
   out.n_isolated_cells = m.n_isolated_cells;
   out.isolated_void_volume = m.isolated_void_volume;
-  for (std::size_t k = 0; k < n; ++k) out.cell_pressure[k] = m.cell_isolated[k] ? 0.0 : p[m.pore_of_cell[k]];
+  if (m.pores_are_cells && m.n_isolated_cells == 0) {
+    std::copy(p.data(), p.data() + n, out.cell_pressure.data());
+  } else {
+    Real* cp = out.cell_pressure.data();
+    const std::uint8_t* isolated = m.cell_isolated.data();
+    const std::int32_t* pore = m.pore_of_cell.data();
+    for (std::size_t k = 0; k < n; ++k) cp[k] = isolated[k] ? 0.0 : p[pore[k]];
+  }
   if (terms.throat_fluxes) {
     out.throat_flux.resize(m.geometry.throats.size());
     for (std::size_t t = 0; t < m.geometry.throats.size(); ++t) {
