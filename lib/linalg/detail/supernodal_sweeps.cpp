@@ -23,11 +23,15 @@ inline void forward_block(const double* column, Index nrow, Index j0, const doub
   const double* c[B];
   double z[B];
   for (Index k = 0; k < B; ++k) c[k] = column + (j0 + k) * nrow;
+  // The block's own triangle in registers: through t (which may alias L for the compiler)
+  // every step would wait on a store forwarded to the next load.
+  for (Index k = 0; k < B; ++k) z[k] = t[j0 + k];
   for (Index k = 0; k < B; ++k) {
-    z[k] = t[j0 + k] * inverse[j0 + k];
-    t[j0 + k] = z[k];
-    for (Index i = k + 1; i < B; ++i) t[j0 + i] -= c[k][j0 + i] * z[k];
+    z[k] *= inverse[j0 + k];
+    for (Index i = k + 1; i < B; ++i) z[i] -= c[k][j0 + i] * z[k];
   }
+  for (Index k = 0; k < B; ++k) t[j0 + k] = z[k];
+#pragma omp simd
   for (Index i = j0 + B; i < nrow; ++i) {
     double sum = c[0][i] * z[0];
     for (Index k = 1; k < B; ++k) sum += c[k][i] * z[k];
@@ -63,11 +67,13 @@ inline void backward_block(const double* column, Index nrow, Index j0, const dou
       s[k] = sk;
     }
   }
+  double y[B];  // in registers, as forward
   for (Index k = B; k-- > 0;) {
-    double y = t[j0 + k] - s[k];
-    for (Index i = k + 1; i < B; ++i) y -= c[k][j0 + i] * t[j0 + i];
-    t[j0 + k] = y * inverse[j0 + k];
+    y[k] = t[j0 + k] - s[k];
+    for (Index i = k + 1; i < B; ++i) y[k] -= c[k][j0 + i] * y[i];
+    y[k] *= inverse[j0 + k];
   }
+  for (Index k = 0; k < B; ++k) t[j0 + k] = y[k];
 }
 
 /// f(std::integral_constant<Index, B>) with B = width, for 1 <= width <= sweep_block.
