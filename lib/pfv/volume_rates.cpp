@@ -105,11 +105,19 @@ void cell_gradient(const Split& s, const particles::ParticleSet& sp, const Box& 
 VolumeRateOperator build_volume_rates(const triangulation::PoreMesh& mesh, const particles::ParticleSet& sp) {
   const std::size_t n = mesh.n_cells();
   VolumeRateOperator op;
-  op.sphere_gradient.resize(n);
-  op.wall_gradient.resize(n);
+  op.gradient.resize(n);
 #pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k)
-    cell_gradient(detail::split(mesh.cell_vertices[k]), sp, mesh.box, op.sphere_gradient[k], op.wall_gradient[k]);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::array<Real, 4> gu;
+    cell_gradient(detail::split(mesh.cell_vertices[k]), sp, mesh.box, op.gradient[k], gu);
+    for (std::size_t i = 0; i < 4; ++i) {  // a wall slot: dV/du along the wall's outward normal
+      const triangulation::VertexRef v = mesh.cell_vertices[k][i];
+      if (!triangulation::is_wall(v)) continue;
+      const int w = triangulation::wall_of(v);
+      op.gradient[k][i] = Vec3::Zero();
+      op.gradient[k][i][wall_axis(w)] = gu[i] * wall_sign(w);
+    }
+  }
   return op;
 }
 
@@ -118,19 +126,25 @@ void cell_volume_rates(const triangulation::PoreMesh& mesh, const VolumeRateOper
                        std::vector<Real>& rate) {
   const std::size_t n = mesh.n_cells();
   rate.resize(n);
+  // One velocity table for both kinds of vertex, so the loop has no branch: the walls' velocity
+  // vectors first, in the order of their (negative) vertex references, then the spheres'.
+  // (dV/du n) . (u n) is dV/du u exactly: n has one component, +1 or -1.
+  thread_local std::vector<Vec3> table;
+  table.resize(n_walls + velocity.size());
+  for (int w = 0; w < n_walls; ++w) {
+    Vec3 v = Vec3::Zero();
+    v[wall_axis(w)] = wall_velocity[static_cast<std::size_t>(w)] * wall_sign(w);
+    table[static_cast<std::size_t>(n_walls + triangulation::wall_vertex(w))] = v;
+  }
+  std::copy(velocity.begin(), velocity.end(), table.begin() + n_walls);
+  const Vec3* at = table.data() + n_walls;  // at[v] for a vertex reference v >= -n_walls
   // A few flops per cell: threads only pay for themselves on large meshes (at 5 700 cells on a
   // loaded 2-core machine they made this loop 10 x slower).
 #pragma omp parallel for schedule(static) if (n >= 50000)
   for (std::size_t k = 0; k < n; ++k) {
-    Real r = 0.0;
-    for (std::size_t i = 0; i < 4; ++i) {
-      const triangulation::VertexRef v = mesh.cell_vertices[k][i];
-      if (triangulation::is_wall(v))
-        r += op.wall_gradient[k][i] * wall_velocity[static_cast<std::size_t>(triangulation::wall_of(v))];
-      else
-        r += op.sphere_gradient[k][i].dot(velocity[static_cast<std::size_t>(v)]);
-    }
-    rate[k] = r;
+    const auto& vertex = mesh.cell_vertices[k];
+    const auto& g = op.gradient[k];
+    rate[k] = ((g[0].dot(at[vertex[0]]) + g[1].dot(at[vertex[1]])) + g[2].dot(at[vertex[2]])) + g[3].dot(at[vertex[3]]);
   }
 }
 

@@ -19,11 +19,10 @@ namespace p2f::pfv {
 
 /// Volume gradients of every cell.
 struct VolumeRateOperator {
-  /// Per cell and vertex slot: dV/dx of the sphere at that slot [m^2] (zero for wall slots).
-  std::vector<std::array<Vec3, 4>> sphere_gradient;
-  /// Per cell and vertex slot: dV/du of the wall at that slot [m^2], u its outward displacement
-  /// (zero for sphere slots).
-  std::vector<std::array<Real, 4>> wall_gradient;
+  /// Per cell and vertex slot: dV/dx of the sphere at that slot [m^2], or for a wall slot
+  /// dV/du n, u the wall's outward displacement and n its outward normal (dV/dt is then the
+  /// sum over the slots of gradient . velocity, a wall's velocity being u' n).
+  std::vector<std::array<Vec3, 4>> gradient;
 };
 
 /// Derivatives at the mesh's configuration (positions of `spheres`, walls of `mesh.box`).
