@@ -24,14 +24,21 @@ if(P2F_CCACHE)
 endif()
 
 # The whole project (tests included) with the same instruction set: the sweeps, contact
-# loops and operators use the CPU's vector width and FMA (on the 2-core EPYC reference VM a
-# coupled oedometer step is ~10 % faster than with the x86-64 baseline). Results then differ
-# from a baseline build at round-off, never between runs of one build.
+# loops and operators use the CPU's FMA and 256-bit vectors (on the 2-core EPYC reference VM
+# a coupled oedometer step is ~15 % faster than with the x86-64 baseline). AVX-512 stays off:
+# there the back-substitution's short loops ran 10 % slower with it than with AVX2, and GCC 12
+# warns falsely on Eigen's AVX-512 reductions (-Wmaybe-uninitialized, GCC bug 105593).
+# Results differ from a baseline build at round-off (a DEM trajectory then diverges, as with
+# another compiler), never between runs of one build.
 if(P2F_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native P2F_HAVE_MARCH_NATIVE)
   if(P2F_HAVE_MARCH_NATIVE)
     add_compile_options(-march=native)
+    check_cxx_compiler_flag(-mno-avx512f P2F_HAVE_NO_AVX512F)
+    if(P2F_HAVE_NO_AVX512F)
+      add_compile_options(-mno-avx512f)
+    endif()
   endif()
 endif()
 
