@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The Terzaghi case (config/oedometer.yaml) in Yade and pore2field, back to back, alternating
+# the order each round, both from the same packing file and at the same fixed dt.
+#
+#   benchmarks/reference/oedometer_back_to_back.sh <rounds> <pore2field> [<older pore2field>]
+#
+# Needs the packing of the case in HDF5 and text (once, with any build):
+#   pore2field pack config/oedometer.yaml -o /tmp/oedo_pack/pack.h5   # also writes pack.txt
+# PACK (default /tmp/oedo_pack/pack) names it, OUT (default /tmp/p2f_b2b) the outputs, DT the
+# step of both codes (default 9.73e-7 s, pore2field's automatic coupled step on that packing).
+# Prints one line per run; the Terzaghi errors of Yade's runs: terzaghi_compare.py (see
+# benchmarks/results/oedometer_yade.md).
+set -euo pipefail
+rounds=$1 new=$2 old=${3:-}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+pack=${PACK:-/tmp/oedo_pack/pack} out=${OUT:-/tmp/p2f_b2b} dt=${DT:-9.73e-7}
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 OMP_WAIT_POLICY=passive
+mkdir -p "$out"
+config() {  # <output dir>: the case loading the packing file, one DEM thread
+  sed -e "s|^    kind: pack$|    kind: load\n    packing: $pack.h5|" -e "s|^  directory: p2f_out$|  directory: $1|" \
+      "$root/config/oedometer.yaml"
+  printf 'dem:\n  threads: 1\n'
+}
+config "$out/new" > "$out/new.yaml"
+[ -n "$old" ] && config "$out/old" > "$out/old.yaml"
+load() { cut -d' ' -f1 /proc/loadavg; }
+yade_run() {
+  yade -j1 -n -x "$root/benchmarks/reference/yade_oedometer.py" "$pack.txt" "$out/yade$1" 0.05 "$dt" 50 > "$out/yade$1.log" 2>&1
+  echo "round $1 yade: $(grep 'yade_oedo coupled' "$out/yade$1.log") (load $(load))"
+}
+p2f_run() {  # <round> <label> <binary>
+  "$3" run "$out/$2.yaml" > "$out/$2$1.log" 2>&1
+  echo "round $1 $2: $(grep -E 'coupled run|Terzaghi  ' "$out/$2$1.log" | tr -s ' ' | tr '\n' ' ')(load $(load))"
+}
+for r in $(seq 1 "$rounds"); do
+  if [ $((r % 2)) = 1 ]; then yade_run "$r"; fi
+  p2f_run "$r" new "$new"
+  [ -n "$old" ] && p2f_run "$r" old "$old"
+  if [ $((r % 2)) = 0 ]; then yade_run "$r"; fi
+done
