@@ -13,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <optional>
 
 using namespace p2f;
 using p2f::io::test::read_file;
@@ -106,32 +107,42 @@ Outcome run(const sim::RunSettings& in, const std::string& stem, const std::stri
   return o;
 }
 
-/// Runs `in` whole with a checkpoint interval that leaves one checkpoint in the last stage,
-/// restarts from it and compares.
-void check_restart(sim::RunSettings in, const std::string& last_stage, std::int64_t interval,
+/// Runs `in` whole with the first of `intervals` whose last checkpoint falls in the last stage
+/// (and, with `between_solves`, between two solves), restarts from it and compares. Several
+/// candidates: where a checkpoint lands depends on the trajectory (the automatic step, the
+/// remesh steps), which a compiler or an instruction set changes at round-off.
+void check_restart(sim::RunSettings in, const std::string& last_stage, std::vector<std::int64_t> intervals,
                    bool between_solves = false, bool remesh_pending = false) {
   TempDir dir;
   in.output.directory = dir.path().string();
-  in.output.checkpoint_interval = interval;
-  const Outcome whole = run(in, "run", last_stage);
   const std::string checkpoint = dir.file("run_checkpoint.h5");
-  REQUIRE(std::filesystem::exists(checkpoint));
-  const sim::RestartPoint restart{checkpoint, io::read_checkpoint(checkpoint)};
-  REQUIRE(restart.data.extras.strings.at("stage") == last_stage);
-  REQUIRE(restart.data.snapshot.step_count > 0);
+  std::optional<Outcome> found;
+  std::optional<sim::RestartPoint> restart;
+  for (const std::int64_t interval : intervals) {
+    std::filesystem::remove(checkpoint);
+    in.output.checkpoint_interval = interval;
+    Outcome whole = run(in, "run", last_stage);
+    if (!std::filesystem::exists(checkpoint)) continue;
+    sim::RestartPoint point{checkpoint, io::read_checkpoint(checkpoint)};
+    if (point.data.extras.strings.at("stage") != last_stage || point.data.snapshot.step_count <= 0) continue;
+    if (between_solves) {  // the checkpoint's step must hold the forces of an earlier solve
+      const std::int64_t since = point.data.snapshot.step_count - point.data.extras.integers.at("coupling.last_solve_step")[0];
+      if (since <= 0 || since >= in.coupling.solve_interval) continue;
+    }
+    found = std::move(whole);
+    restart = std::move(point);
+    break;
+  }
+  INFO("checkpoint intervals tried: " << intervals.size());
+  REQUIRE(found.has_value());
+  const Outcome& whole = *found;
   if (remesh_pending) {  // a background remesh is in flight at the checkpoint
-    const std::vector<std::int64_t>& p = restart.data.extras.integers.at("coupling.pending");
+    const std::vector<std::int64_t>& p = restart->data.extras.integers.at("coupling.pending");
     REQUIRE(p.at(0) == 1);
-    CHECK(p.at(1) < restart.data.snapshot.step_count);
-    CHECK(p.at(2) > restart.data.snapshot.step_count);
+    CHECK(p.at(1) < restart->data.snapshot.step_count);
+    CHECK(p.at(2) > restart->data.snapshot.step_count);
   }
-  if (between_solves) {  // the checkpoint's step holds the forces of an earlier solve
-    const std::int64_t since = restart.data.snapshot.step_count - restart.data.extras.integers.at("coupling.last_solve_step")[0];
-    INFO("steps since the last solve: " << since);
-    REQUIRE(since > 0);
-    REQUIRE(since < in.coupling.solve_interval);
-  }
-  const Outcome resumed = run(in, "run_restart", last_stage, &restart);
+  const Outcome resumed = run(in, "run_restart", last_stage, &*restart);
   REQUIRE(resumed.reports.size() == 1);  // the earlier stages are not repeated
   CHECK(resumed.reports[0].name == last_stage);
   CHECK(resumed.csv == whole.csv);
@@ -160,7 +171,7 @@ TEST_CASE("restart: a flow stage continues bit for bit (held forces, compressibl
   inject.duration = 6e-4;
   inject.record_interval = 7;
   in.stages.push_back(inject);
-  check_restart(in, "inject", 302, true);
+  check_restart(in, "inject", {302, 301, 304, 305, 307, 308}, true);
 }
 
 TEST_CASE("restart: a background remesh in flight at the checkpoint is rebuilt and put in place at the same step",
@@ -173,7 +184,7 @@ TEST_CASE("restart: a background remesh in flight at the checkpoint is rebuilt a
   inject.duration = 5e-4;
   inject.record_interval = 5;
   in.stages.push_back(inject);
-  check_restart(in, "inject", 220, false, true);  // due at 200, in place at 240
+  check_restart(in, "inject", {220}, false, true);  // due at 200, in place at 240
 }
 
 TEST_CASE("restart: a consolidation continues bit for bit with its records and reference", "[sim][restart]") {
@@ -186,13 +197,13 @@ TEST_CASE("restart: a consolidation continues bit for bit with its records and r
   c.record_interval = 10;
   c.layers = 4;
   in.stages.push_back(c);
-  check_restart(in, "consolidate", 250);
+  check_restart(in, "consolidate", {250, 200, 150, 120});
 }
 
 TEST_CASE("restart: a settle stage continues bit for bit", "[sim][restart]") {
   TempDir dir;
   sim::RunSettings in = settle_settings(dir);
-  check_restart(in, "settle", 150);  // not a multiple of the check interval (200): crossed, not hit
+  check_restart(in, "settle", {150});  // not a multiple of the check interval (200): crossed, not hit
 }
 
 TEST_CASE("restart: a checkpoint of another scenario is refused, naming the file and the stages", "[sim][restart]") {
