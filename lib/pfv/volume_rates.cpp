@@ -27,15 +27,17 @@ Height height(const Vec3& p, int w, const Box& box) {
   return {std::abs(d), s, -s * wall_sign(w)};
 }
 
-/// Gradients of one cell, written into slot order.
-void cell_gradient(const Split& s, const particles::ParticleSet& sp, const Box& box, std::array<Vec3, 4>& gx,
-                   std::array<Real, 4>& gu) {
+/// Gradients of one cell, written into slot order: dV/dx of each sphere slot, and for a wall
+/// slot dV/du along the wall's outward normal n (u its outward displacement), so that dV/dt is
+/// the sum over the slots of gradient . velocity.
+void cell_gradient(const Split& s, const particles::ParticleSet& sp, const Box& box, std::array<Vec3, 4>& gx) {
   for (auto& g : gx) g.setZero();
-  gu.fill(0.0);
   auto P = [&](int m) -> const Vec3& { return sp.position[static_cast<std::size_t>(s.spheres[static_cast<std::size_t>(m)])]; };
   auto GX = [&](int m) -> Vec3& { return gx[static_cast<std::size_t>(s.sphere_slot[static_cast<std::size_t>(m)])]; };
-  auto GU = [&](int m) -> Real& { return gu[static_cast<std::size_t>(s.wall_slot[static_cast<std::size_t>(m)])]; };
   auto W = [&](int m) { return s.walls[static_cast<std::size_t>(m)]; };
+  auto GU = [&](int m, Real du) {  // dV/du of the m-th wall, along its outward normal
+    gx[static_cast<std::size_t>(s.wall_slot[static_cast<std::size_t>(m)])][wall_axis(W(m))] = du * wall_sign(W(m));
+  };
   switch (s.n_walls) {
     case 0: {  // V = |D| / 6, D = (P1 - P0) . ((P2 - P0) x (P3 - P0))
       const Vec3 e1 = P(1) - P(0), e2 = P(2) - P(0), e3 = P(3) - P(0);
@@ -65,7 +67,7 @@ void cell_gradient(const Split& s, const particles::ParticleSet& sp, const Box& 
       GX(0)[a] += A / 3.0 * h0.dp;
       GX(1)[a] += A / 3.0 * h1.dp;
       GX(2)[a] += A / 3.0 * h2.dp;
-      GU(0) = A / 3.0 * (h0.du + h1.du + h2.du);
+      GU(0, A / 3.0 * (h0.du + h1.du + h2.du));
       break;
     }
     case 2: {  // V = |P0_k - P1_k| Q, Q the integral of h1 h2 along the segment
@@ -83,8 +85,8 @@ void cell_gradient(const Split& s, const particles::ParticleSet& sp, const Box& 
       GX(0)[a2] = L * dQ_h2a * h2a.dp;
       GX(1)[a1] = L * dQ_h1b * h1b.dp;
       GX(1)[a2] = L * dQ_h2b * h2b.dp;
-      GU(0) = L * (dQ_h1a * h1a.du + dQ_h1b * h1b.du);
-      GU(1) = L * (dQ_h2a * h2a.du + dQ_h2b * h2b.du);
+      GU(0, L * (dQ_h1a * h1a.du + dQ_h1b * h1b.du));
+      GU(1, L * (dQ_h2a * h2a.du + dQ_h2b * h2b.du));
       break;
     }
     default: {  // V = h1 h2 h3
@@ -92,9 +94,9 @@ void cell_gradient(const Split& s, const particles::ParticleSet& sp, const Box& 
       GX(0)[wall_axis(W(0))] = h1.dp * h2.h * h3.h;
       GX(0)[wall_axis(W(1))] = h2.dp * h1.h * h3.h;
       GX(0)[wall_axis(W(2))] = h3.dp * h1.h * h2.h;
-      GU(0) = h1.du * h2.h * h3.h;
-      GU(1) = h2.du * h1.h * h3.h;
-      GU(2) = h3.du * h1.h * h2.h;
+      GU(0, h1.du * h2.h * h3.h);
+      GU(1, h2.du * h1.h * h3.h);
+      GU(2, h3.du * h1.h * h2.h);
       break;
     }
   }
@@ -107,17 +109,7 @@ VolumeRateOperator build_volume_rates(const triangulation::PoreMesh& mesh, const
   VolumeRateOperator op;
   op.gradient.resize(n);
 #pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < n; ++k) {
-    std::array<Real, 4> gu;
-    cell_gradient(detail::split(mesh.cell_vertices[k]), sp, mesh.box, op.gradient[k], gu);
-    for (std::size_t i = 0; i < 4; ++i) {  // a wall slot: dV/du along the wall's outward normal
-      const triangulation::VertexRef v = mesh.cell_vertices[k][i];
-      if (!triangulation::is_wall(v)) continue;
-      const int w = triangulation::wall_of(v);
-      op.gradient[k][i] = Vec3::Zero();
-      op.gradient[k][i][wall_axis(w)] = gu[i] * wall_sign(w);
-    }
-  }
+  for (std::size_t k = 0; k < n; ++k) cell_gradient(detail::split(mesh.cell_vertices[k]), sp, mesh.box, op.gradient[k]);
   return op;
 }
 
