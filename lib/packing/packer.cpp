@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <optional>
 
 namespace p2f::packing {
 namespace {
@@ -56,6 +57,18 @@ struct GrowthSnapshot {
   Real growth_factor;
   bool goal_reached;
 };
+
+/// A settled state of the lubrication stage and its friction, kept for going back to when the
+/// next friction step overshoots the target porosity.
+struct FrictionPoint {
+  dem::EngineSnapshot engine;
+  Real mu;
+  Real growth_factor;
+};
+
+/// Friction bisections after an overshoot; each halves the friction interval (8: 1/256 of the
+/// last geometric step).
+constexpr int max_friction_bisections = 8;
 
 /// The packing at the PSD's own scale: every length divided by the growth factor.
 particles::Packing rescaled(const dem::DemEngine& e, const particles::Packing& cloud, Real growth_factor) {
@@ -107,6 +120,12 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
   Real growth_factor = 1.0;
   bool goal_reached = false;
   bool friction_exhausted = false;
+  // The last settled lubrication state above the porosity band, the friction that compacted
+  // below it (-1: none yet) and the bisections between the two so far.
+  std::optional<FrictionPoint> above;
+  Real mu_below = -1.0;
+  int bisections = 0;
+  Real last_porosity = 1.0;  // at the last settled lubrication check
   Stage stage = growth;
   std::int64_t stage_start = 0;
   dem::DemMeasures m = dem::measure(e);
@@ -190,22 +209,55 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
                            step - stage_start >= 4 * params.lubrication_interval;
       if (!settled) continue;
       stage_start = step;
-      if (m.porosity <= params.target_porosity + 0.5 * params.porosity_tolerance) {
+      const Real band_top = params.target_porosity + 0.5 * params.porosity_tolerance;
+      // Accepted: [target, target + tolerance / 2]; the relaxation then compacts by ~1e-3 at most.
+      const Real band_bottom = params.target_porosity;
+      const bool overshot = m.porosity < band_bottom && above && bisections < max_friction_bisections;
+      if (m.porosity <= band_top && !overshot) {
         // The material's friction comes back for the relaxation: it locks the structure (the
         // porosity then hardly moves) and is the friction the sample has in later stages.
         stage = relaxation;
         result.friction_angle = std::atan(mu);
         spdlog::info("pack: porosity {:.4f} reached at step {} with friction {:.4g}; relaxing", m.porosity, step, mu);
         mu = std::tan(material.friction_angle);
-      } else if (mu < 1e-2) {
-        mu = 0.0;
-        result.friction_angle = 0.0;
-        friction_exhausted = true;
-        stage = relaxation;
+      } else if (overshot) {
+        // The last friction step compacted past the band (at low friction the porosity falls
+        // steeply with it): back to the last packing above the band, and bisect the friction
+        // between that one's and this one's.
+        spdlog::info("pack: porosity {:.4f} at step {} with friction {:.4g} is below the target {}; back to step {} "
+                     "(friction {:.4g})",
+                     m.porosity, step, mu, params.target_porosity, above->engine.step_count, above->mu);
+        mu_below = mu;
+        e = dem::DemEngine::restore(above->engine);
+        growth_factor = above->growth_factor;
+        truncate_history(result.history, e.step_count());
+        stage_start = e.step_count();
+        friction_exhausted = false;
+        ++bisections;
+        ++result.friction_bisections;
+        mu = 0.5 * (above->mu + mu_below);
+        m = dem::measure(e);
+      } else if (friction_exhausted) {
+        // Frictionless and above the band: wait while it still compacts (it may yet pass the
+        // band, and a bisection then goes back to the last packing with friction); once it
+        // stops, the result says the target is unreachable.
+        if (last_porosity - m.porosity < 0.25 * params.porosity_tolerance) stage = relaxation;
       } else {
-        mu *= params.friction_factor;
+        // Above the band: this packing is where a bisection would come back to.
+        above = FrictionPoint{e.snapshot(), mu, growth_factor};
+        if (mu_below >= 0.0) {
+          ++bisections;
+          mu = 0.5 * (mu + mu_below);
+        } else if (mu < 1e-2) {
+          mu = 0.0;
+          result.friction_angle = 0.0;
+          friction_exhausted = true;
+        } else {
+          mu *= params.friction_factor;
+        }
       }
       e.set_friction_angle(std::atan(mu));
+      last_porosity = m.porosity;
     } else if (stage == relaxation && stress_error < 0.01 && m.unbalanced_force < params.max_unbalanced_force) {
       break;
     }

@@ -10,6 +10,10 @@
 ///    below max_unbalanced_force;
 /// 2. lubrication: the friction coefficient tan(phi) is multiplied by friction_factor every
 ///    lubrication_interval steps while growth keeps the stress; the packing compacts;
+///    Below tan(phi) = 0.01 the next step is zero friction. A step that compacts the packing
+///    below the target (at low friction the porosity falls steeply with it) is undone:
+///    the packer goes back to the last settled packing above the band and bisects the friction
+///    between the two, up to 8 times;
 /// 3. when the porosity is at the target, the material's friction is restored (it locks the
 ///    structure, so the porosity hardly moves, and it is the sample's friction in later stages)
 ///    and the packing relaxes until the stress is within 1 % of the goal and the unbalanced force
@@ -86,6 +90,9 @@ struct PackResult {
   std::int64_t rebuilds = 0;
   /// Times growth went back after a crushed sphere (each halving the growth rate).
   int growth_backoffs = 0;
+  /// Lubrication steps undone because they compacted below the target (each one halves
+  /// the friction interval between the last packing above the band and the one below).
+  int friction_bisections = 0;
   /// The growth rate at the end relative to the law's: 2^-growth_backoffs.
   Real growth_rate_scale() const { return std::ldexp(1.0, -growth_backoffs); }
   Real wall_seconds = 0.0;

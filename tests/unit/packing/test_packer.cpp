@@ -156,3 +156,28 @@ TEST_CASE("pack: parameters out of range are input errors naming the key", "[pac
   p.target_porosity = 0.0;
   CHECK_THROWS_WITH(p.validate(), Catch::Contains("pack.target_porosity"));
 }
+
+TEST_CASE("pack: a friction step that compacts past the target is undone and the friction bisected", "[pack][slow]") {
+  // Coarse friction steps make the porosity jump past the target; without going back the
+  // packing would keep that porosity. At least one of these runs must go back. (A packing that
+  // keeps compacting at a fixed friction is not helped by this: the bisections then run out and
+  // the last one is accepted.)
+  int bisected = 0;
+  for (Real factor : {0.5, 0.3}) {
+    packing::PackParams p;
+    p.target_porosity = 0.42;
+    p.friction_factor = factor;
+    dem::DemParams d;
+    d.threads = 1;
+    const packing::PackResult r = packing::pack(cloud(1000, -1.0), particles::Material{}, d, p);
+    INFO("friction factor " << factor << ": " << r.status.message);
+    REQUIRE(r.status.ok());
+    bisected += r.friction_bisections > 0;
+    CHECK(particles::porosity(r.packing) == Approx(p.target_porosity).margin(0.002));
+    // The history goes back with the packer: its steps stay increasing.
+    const std::vector<double>& steps = r.history.at("step");
+    CHECK(std::is_sorted(steps.begin(), steps.end()));
+    CHECK(std::adjacent_find(steps.begin(), steps.end()) == steps.end());
+  }
+  CHECK(bisected > 0);
+}
