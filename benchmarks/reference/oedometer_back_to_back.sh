@@ -7,7 +7,9 @@
 # Needs the packing of the case in HDF5 and text (once, with any build):
 #   pore2field pack config/oedometer.yaml -o /tmp/oedo_pack/pack.h5   # also writes pack.txt
 # PACK (default /tmp/oedo_pack/pack) names it, OUT (default /tmp/p2f_b2b) the outputs, DT the
-# step of both codes (default 9.73e-7 s, pore2field's automatic coupled step on that packing).
+# step of both codes (default 9.73e-7 s, pore2field's automatic coupled step on 797043e's
+# packing; on another packing set it to the dt of pore2field's `coupled run` line: 1.03e-6 s on
+# 99421f0's).
 # Prints one line per run; the Terzaghi errors of Yade's runs: terzaghi_compare.py (see
 # benchmarks/results/oedometer_yade.md).
 set -euo pipefail
