@@ -5,7 +5,8 @@
 #   benchmarks/reference/oedometer_back_to_back.sh <rounds> <pore2field> [<older pore2field>]
 #
 # Needs the packing of the case in HDF5 and text (once, with any build):
-#   pore2field pack config/oedometer.yaml -o /tmp/oedo_pack/pack.h5   # also writes pack.txt
+#   pore2field pack <config/oedometer.yaml with output.write_text: true> -o /tmp/oedo_pack/pack.h5
+#   (write_text also writes pack.txt, the copy Yade reads)
 # PACK (default /tmp/oedo_pack/pack) names it, OUT (default /tmp/p2f_b2b) the outputs, DT the
 # step of both codes (default 9.73e-7 s, pore2field's automatic coupled step on 797043e's
 # packing; on another packing set it to the dt of pore2field's `coupled run` line: 1.03e-6 s on
