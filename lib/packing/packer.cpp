@@ -66,9 +66,8 @@ struct FrictionPoint {
   Real growth_factor;
 };
 
-/// Friction bisections after an overshoot; each halves the friction interval (8: 1/256 of the
-/// last geometric step).
-constexpr int max_friction_bisections = 8;
+/// Halvings of the friction interval after an overshoot (8: 1/256 of the last geometric step).
+constexpr int max_friction_halvings = 8;
 
 /// The packing at the PSD's own scale: every length divided by the growth factor.
 particles::Packing rescaled(const dem::DemEngine& e, const particles::Packing& cloud, Real growth_factor) {
@@ -121,10 +120,11 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
   bool goal_reached = false;
   bool friction_exhausted = false;
   // The last settled lubrication state above the porosity band, the friction that compacted
-  // below it (-1: none yet) and the bisections between the two so far.
+  // below it (-1: none yet) and the halvings of the friction interval between the two so far
+  // (going back, and stepping on from above; result.friction_bisections counts the former).
   std::optional<FrictionPoint> above;
   Real mu_below = -1.0;
-  int bisections = 0;
+  int halvings = 0;
   Real last_porosity = 1.0;  // at the last settled lubrication check
   Stage stage = growth;
   std::int64_t stage_start = 0;
@@ -212,7 +212,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
       const Real band_top = params.target_porosity + 0.5 * params.porosity_tolerance;
       // Accepted: [target, target + tolerance / 2]; the relaxation then compacts by ~1e-3 at most.
       const Real band_bottom = params.target_porosity;
-      const bool overshot = m.porosity < band_bottom && above && bisections < max_friction_bisections;
+      const bool overshot = m.porosity < band_bottom && above && halvings < max_friction_halvings;
       if (m.porosity <= band_top && !overshot) {
         // The material's friction comes back for the relaxation: it locks the structure (the
         // porosity then hardly moves) and is the friction the sample has in later stages.
@@ -233,7 +233,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
         truncate_history(result.history, e.step_count());
         stage_start = e.step_count();
         friction_exhausted = false;
-        ++bisections;
+        ++halvings;
         ++result.friction_bisections;
         mu = 0.5 * (above->mu + mu_below);
         m = dem::measure(e);
@@ -246,7 +246,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
         // Above the band: this packing is where a bisection would come back to.
         above = FrictionPoint{e.snapshot(), mu, growth_factor};
         if (mu_below >= 0.0) {
-          ++bisections;
+          ++halvings;
           mu = 0.5 * (mu + mu_below);
         } else if (mu < 1e-2) {
           mu = 0.0;

@@ -9,7 +9,7 @@
 ///    material's (high) value until sigma is within 5 % of the goal and the unbalanced force is
 ///    below max_unbalanced_force;
 /// 2. lubrication: the friction coefficient tan(phi) is multiplied by friction_factor every
-///    lubrication_interval steps while growth keeps the stress; the packing compacts;
+///    lubrication_interval steps while growth keeps the stress; the packing compacts.
 ///    Below tan(phi) = 0.01 the next step is zero friction. A step that compacts the packing
 ///    below the target (at low friction the porosity falls steeply with it) is undone:
 ///    the packer goes back to the last settled packing above the band and bisects the friction
@@ -46,7 +46,7 @@ struct PackParams {
   /// Porosity to reach [-], in (0, 1).
   Real target_porosity = 0.38;
   /// Accepted distance to the target [-], > 0: friction stops decreasing once the porosity is
-  /// below target + tolerance / 2 (the relaxation that follows compacts a little further).
+  /// in [target, target + tolerance / 2] (the relaxation that follows compacts a little further).
   Real porosity_tolerance = 0.002;
   /// Mean stress held during growth and lubrication [Pa], > 0 (sigma / E ~ 1e-4 .. 1e-3 keeps
   /// overlaps small).
