@@ -37,6 +37,7 @@ flow:
 coupling:
   bulk_modulus: 0 Pa          # incompressible
   remesh_displacement: 0.05   # remesh when a sphere moved 5 % of the smallest radius
+  threads: 2                  # contact forces beside the pressure solve (same bits as 1)
 
 stages:
   pack:

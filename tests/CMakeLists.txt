@@ -32,7 +32,8 @@ endfunction()
 # One suite per module, from tests/unit/<module>/*.cpp. The io tests also probe files with
 # the HDF5 C API directly, independently of the code under test.
 set(_extra_deps_io hdf5::hdf5)
-set(_extra_deps_sim hdf5::hdf5)  # the restart tests share the io tests' helpers
+set(_extra_deps_sim hdf5::hdf5 OpenMP::OpenMP_CXX)  # the restart tests share the io tests' helpers
+set(_extra_deps_linalg OpenMP::OpenMP_CXX)  # solves inside a parallel region
 foreach(_module IN ITEMS core geometry linalg particles dem packing triangulation pfv sim config io)
   file(GLOB _tests CONFIGURE_DEPENDS unit/${_module}/*.cpp)
   if(_tests)

@@ -4,5 +4,5 @@ p2f_apply_common(bench_coupled)
 
 # bench_pressure_solve: the per-step pressure solve alone on a real pore mesh.
 add_executable(bench_pressure_solve bench_pressure_solve.cpp)
-target_link_libraries(bench_pressure_solve PRIVATE p2f::pfv p2f::triangulation p2f::io)
+target_link_libraries(bench_pressure_solve PRIVATE p2f::pfv p2f::triangulation p2f::io OpenMP::OpenMP_CXX)
 p2f_apply_common(bench_pressure_solve)

@@ -1,6 +1,7 @@
 /// \file Coupled DEM-PFV step cost against a dry DEM step on the same dense packing.
 ///
 ///   bench_coupled <packing.txt|.h5> <steps> <threads> [viscosity] [solve_interval (0: automatic)]
+///                 [coupling threads (1, or 2: contacts beside the solve)]
 ///
 /// Loads the packing (e.g. benchmarks/results/packings/dem_<kind>_<n>.txt from bench_dem make),
 /// builds a DemEngine (E = 1e7, alpha = 0.5, friction 30 deg, density 2500, fixed frictionless
@@ -19,6 +20,7 @@
 #include "io/packing_file.hpp"
 #include "sim/coupled_flow.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -41,6 +43,7 @@ int main(int argc, char** argv) {
   if (argc > 4) flow.viscosity = std::stod(argv[4]);
   sim::CouplingParams cp;
   if (argc > 5) cp.solve_interval = std::stol(argv[5]);
+  if (argc > 6) cp.threads = std::stoi(argv[6]);
   // The cost between remeshes: no remesh during the timed steps (a remesh costs first_mesh_s;
   // the 200 000 packing's seam relaxes by more than the default tolerance within 30 steps).
   cp.remesh_displacement = 1e9;
@@ -67,8 +70,11 @@ int main(int argc, char** argv) {
   const double first_mesh_s = clock.seconds();
   const sim::CouplingTimes before = coupled.times();
   double dem_s = 0;
+  std::vector<double> step_s;
+  step_s.reserve(static_cast<std::size_t>(steps));
   clock.restart();
   for (long i = 0; i < steps; ++i) {
+    Stopwatch whole;
     coupled.before_step(wet);
     Stopwatch d;
     if (!wet.step().ok()) {
@@ -76,7 +82,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     dem_s += d.seconds();
+    step_s.push_back(whole.seconds());
   }
+  std::sort(step_s.begin(), step_s.end());
+  fmt::print(stderr, "step percentiles [ms]: p10 {:.4f} p50 {:.4f} p90 {:.4f}\n", step_s[step_s.size() / 10] * 1e3,
+             step_s[step_s.size() / 2] * 1e3, step_s[step_s.size() * 9 / 10] * 1e3);
   const sim::CouplingTimes& t = coupled.times();
   const double remesh_s = t.remesh - before.remesh;  // remeshes during the timed steps
   const double coupled_s = clock.seconds() - remesh_s;

@@ -2,7 +2,7 @@
 /// coupled step costs in PoreFlow::solve (right-hand side, back-substitution, face flows and
 /// mass balance) once the factor is built, without the DEM around it.
 ///
-///   bench_pressure_solve <packing.txt|.h5> [solves (2000)] [rounds (5)]
+///   bench_pressure_solve <packing.txt|.h5> [solves (2000)] [rounds (5)] [threads (1)]
 ///
 /// Triangulates the packing, drains the face z_max (impermeable elsewhere, incompressible: the
 /// oedometer case), factorises once, then runs `rounds` rounds of `solves` solves, each with
@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   const particles::Packing p = io::read_packing_any(argv[1]);
   const long solves = argc > 2 ? std::stol(argv[2]) : 2000;
   const long rounds = argc > 3 ? std::stol(argv[3]) : 5;
+  const int threads = argc > 4 ? std::stoi(argv[4]) : 1;
   const triangulation::PoreMesh mesh = triangulation::triangulate(p);
   const pfv::FlowParams params;
   const pfv::PoreGeometry geometry = pfv::compute_pore_geometry(mesh, p.spheres, params);
@@ -62,6 +63,8 @@ int main(int argc, char** argv) {
   for (long r = 0; r < rounds; ++r) {
     double inside = 0.0;
     Stopwatch clock;
+#pragma omp parallel num_threads(threads)
+#pragma omp single
     for (long k = 0; k < solves; ++k) {
       terms.volume_rate = rates[static_cast<std::size_t>(k) % rates.size()];
       const pfv::FlowSolution s = flow.solve(bc, terms);

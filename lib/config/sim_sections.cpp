@@ -36,6 +36,7 @@ void read_section(MapReader& r, sim::CouplingParams& p) {
   r.integer("solve_interval", p.solve_interval, AtLeast{0});
   r.integer("background_remesh", p.background_remesh, AtLeast{0});
   r.integer("drag_iterations", p.drag_iterations, AtLeast{1});
+  r.integer("threads", p.threads, InRange{1, 2});
   r.finish();
   r.check([&] { p.validate(); });
 }

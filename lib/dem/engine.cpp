@@ -252,12 +252,18 @@ void DemEngine::update_time_step() {
   }
 }
 
-Status DemEngine::step() {
+void DemEngine::compute_contact_forces() {
   if (needs_rebuild_) rebuild();
   const auto& law = detail::kernels_of(params_.contact_law);
   const detail::ForceInput in = force_input();
   law.sphere_sphere(in, pairs_);
   law.sphere_wall(in, wall_slots_);
+  contact_forces_ready_ = true;
+}
+
+Status DemEngine::step() {
+  if (!contact_forces_ready_) compute_contact_forces();
+  contact_forces_ready_ = false;
   gather_and_integrate();
   move_walls();
   time_ += dt_;

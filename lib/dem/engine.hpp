@@ -66,6 +66,11 @@ class DemEngine {
   Status run(std::int64_t n_steps, Progress* progress = nullptr);
   /// Advances one step.
   Status step();
+  /// The contact forces of the coming step, ahead of step(): the neighbour rebuild if due and
+  /// the sphere-sphere and sphere-wall passes. They read positions, velocities and radii only,
+  /// so the caller may run them beside work that sets the external forces (the coupled cycle's
+  /// fluid solve, on another thread); the next step() then uses them instead of computing them.
+  void compute_contact_forces();
 
   const particles::ParticleSet& particles() const { return spheres_; }
   /// Mutable access, e.g. to fill external_force. Changing positions or radii by hand requires
@@ -151,6 +156,7 @@ class DemEngine {
   std::int64_t step_count_ = 0;
   std::int64_t n_rebuilds_ = 0;
   bool needs_rebuild_ = true;
+  bool contact_forces_ready_ = false;  ///< compute_contact_forces() ran for the coming step.
   // Verlet reference state: positions and radii at the last rebuild, the largest displacement
   // plus growth since, and the walls' largest displacement since.
   std::vector<Vec3> reference_position_;

@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 namespace p2f::pfv {
 
@@ -64,9 +65,7 @@ void apply_force_operator(const FluidForceOperator& op, std::span<const Real> p,
                           std::array<Real, n_walls>& wall_force) {
   const std::size_t n = op.n_spheres();
   sphere_force.resize(n);
-  // ~20 terms per sphere: threads only pay for themselves on large samples.
-#pragma omp parallel for schedule(static) if (n >= 10000)
-  for (std::size_t i = 0; i < n; ++i) {
+  auto sphere = [&](std::size_t i) {
     // Two partial sums, even and odd terms: one would chain all ~20 additions on each other,
     // which set half of this loop's time.
     Vec3 f0 = Vec3::Zero(), f1 = Vec3::Zero();
@@ -81,6 +80,16 @@ void apply_force_operator(const FluidForceOperator& op, std::span<const Real> p,
     }
     if (e < op.first[i + 1]) f0 += term(e);
     sphere_force[i] = f0 + f1;
+  };
+  if (omp_in_parallel()) {
+    // Inside a team (the coupled step's two threads): two tasks, taken by whichever thread is
+    // free. Each sphere's sum is the same whoever computes it.
+#pragma omp taskloop num_tasks(2) default(shared)
+    for (std::size_t i = 0; i < n; ++i) sphere(i);
+  } else {
+    // ~20 terms per sphere: threads only pay for themselves on large samples.
+#pragma omp parallel for schedule(static) if (n >= 10000)
+    for (std::size_t i = 0; i < n; ++i) sphere(i);
   }
   wall_force.fill(0.0);
   for (const FluidForceOperator::WallTerm& t : op.wall_terms)

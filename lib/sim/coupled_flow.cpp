@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <omp.h>
 #include <future>
 #include <limits>
 
@@ -26,6 +28,7 @@ void CouplingParams::validate() const {
   if (drag_iterations < 1) throw bad("drag_iterations", drag_iterations, "must be >= 1");
   if (solve_interval < 0) throw bad("solve_interval", static_cast<double>(solve_interval), "must be >= 0");
   if (background_remesh < 0) throw bad("background_remesh", static_cast<double>(background_remesh), "must be >= 0");
+  if (threads < 1 || threads > 2) throw bad("threads", threads, "must be 1 or 2");
 }
 
 /// Everything built per mesh.
@@ -374,6 +377,41 @@ void CoupledFlow::before_step(dem::DemEngine& engine) {
   // Between solves the forces of the last one stay in the engine's external forces.
   if (!fresh && last_solve_step_ >= 0 && engine.step_count() - last_solve_step_ < solve_interval_) return;
   last_solve_step_ = engine.step_count();
+  const bool overlap = coupling_.threads >= 2;
+  if (!overlap) {
+    solve_and_load(engine);
+    return;
+  }
+  // The contact forces need positions and velocities only, the fluid solve velocities only:
+  // the two run side by side and write disjoint arrays (slots; external forces), so the step is
+  // the same to the last bit as the sequential one. The contacts stay on the calling thread,
+  // which integrates next: the slots it wrote are in its cache (on the other core, reading them
+  // back cost the integration ~35 us of the ~45 the overlap saves). The fluid's own tasks (the
+  // sweeps' two subtrees, half the force operator) go to whichever thread is free.
+  std::exception_ptr contact_failure, fluid_failure;
+#pragma omp parallel num_threads(2)
+  {
+    const int me = omp_get_thread_num(), team = omp_get_num_threads();
+    if (me == 0) {
+      try {
+        engine.compute_contact_forces();
+      } catch (...) {
+        contact_failure = std::current_exception();
+      }
+    }
+    if (me == team - 1) {
+      try {
+        solve_and_load(engine);
+      } catch (...) {
+        fluid_failure = std::current_exception();
+      }
+    }
+  }
+  if (fluid_failure) std::rethrow_exception(fluid_failure);
+  if (contact_failure) std::rethrow_exception(contact_failure);
+}
+
+void CoupledFlow::solve_and_load(dem::DemEngine& engine) {
   particles::ParticleSet& sp = engine.particles();
   Stopwatch clock;
   pfv::cell_volume_rates(mesh_->mesh, mesh_->volumes, sp.velocity, engine.walls().velocity, rates_);

@@ -59,6 +59,9 @@ struct CouplingParams {
   /// many steps later, waiting for it if needed, so that the results do not depend on the
   /// machine's speed. 0: remesh in the foreground. Worth it when the DEM leaves a core free.
   std::int64_t background_remesh = 0;
+  /// Threads of a solved step [-], 1 or 2: with 2 the pressure solve and the fluid forces run
+  /// on one core while the contact forces run on the other (the same results to the last bit).
+  int threads = 1;
 
   void validate() const;
 };
@@ -181,6 +184,8 @@ class CoupledFlow {
   /// The engine's spheres at the positions and radii of `source` (RunError when the counts differ).
   static particles::Packing stored_packing(const MeshSource& source, const dem::DemEngine& engine);
   bool remesh_due(const dem::DemEngine& engine) const;
+  /// The solve of this step: volume rates, pressures, the spheres' and walls' fluid loads.
+  void solve_and_load(dem::DemEngine& engine);
   void locate_sources();  // point sources and face flows on the current mesh
   Real estimate_drag_rate(Mesh& mesh, Real dt, const pfv::BoundaryConditions& bc) const;
 

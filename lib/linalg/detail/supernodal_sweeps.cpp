@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <numeric>
 #include <utility>
+#include <vector>
 
 namespace p2f::linalg::detail {
 namespace {
@@ -87,6 +89,150 @@ inline void with_width(Index width, F&& f) {
   with_width(width, std::forward<F>(f), std::make_integer_sequence<Index, sweep_block>{});
 }
 
+/// Forward sweep of supernode sn: w's rows below it get its updates, at the indices `rows`
+/// gives (the factor's, or the plan's remapped ones).
+inline void forward_supernode(const SupernodalFactor& L, const Index* rows, Index sn, const double* inverse_diagonal,
+                              double* w, double* t) {
+  const Index k1 = L.super[sn], ncol = L.super[sn + 1] - k1, nrow = L.pi[sn + 1] - L.pi[sn];
+  const double* column = L.values + L.px[sn];
+  const Index* r = rows + L.pi[sn];
+  const double* inverse = inverse_diagonal + k1;
+  if (ncol == 1) {
+    const double z = w[k1] * inverse[0];
+    w[k1] = z;
+    for (Index i = 1; i < nrow; ++i) w[r[i]] -= column[i] * z;
+    return;
+  }
+  std::copy(w + k1, w + k1 + ncol, t);
+  std::fill(t + ncol, t + nrow, 0.0);
+  for (Index j0 = 0; j0 < ncol; j0 += sweep_block)
+    with_width(std::min(sweep_block, ncol - j0), [&](auto width) { forward_block<width()>(column, nrow, j0, inverse, t); });
+  std::copy(t, t + ncol, w + k1);
+  for (Index i = ncol; i < nrow; ++i) w[r[i]] += t[i];
+}
+
+/// Backward sweep of supernode sn (its rows below are solved already).
+inline void backward_supernode(const SupernodalFactor& L, Index sn, const double* inverse_diagonal, double* w,
+                               double* t) {
+  const Index k1 = L.super[sn], ncol = L.super[sn + 1] - k1, nrow = L.pi[sn + 1] - L.pi[sn];
+  const double* values = L.values + L.px[sn];
+  const Index* r = L.rows + L.pi[sn];
+  const double* inverse = inverse_diagonal + k1;
+  if (ncol == 1) {
+    double y = w[k1];
+    for (Index i = 1; i < nrow; ++i) y -= values[i] * w[r[i]];
+    w[k1] = y * inverse[0];
+    return;
+  }
+  std::copy(w + k1, w + k1 + ncol, t);
+  for (Index i = ncol; i < nrow; ++i) t[i] = w[r[i]];
+  for (Index j0 = (ncol - 1) / sweep_block * sweep_block; j0 >= 0; j0 -= sweep_block)
+    with_width(std::min(sweep_block, ncol - j0), [&](auto width) { backward_block<width()>(values, nrow, j0, inverse, t); });
+  std::copy(t, t + ncol, w + k1);
+}
+
+/// Smallest factor [entries] worth splitting: below, the tasks' overhead (a few us) is most of
+/// what a second thread could save.
+constexpr Index min_split_cost = 50000;
+/// A split is kept when the longer group plus the top cost at most this fraction of the whole.
+constexpr double max_split_fraction = 0.8;
+
+/// The plan of SweepPlan: takes the heaviest subtree's root off to the top until the subtrees
+/// left balance in two groups (greedy: heaviest first into the lighter group), keeping the
+/// plan whose longer group plus top is cheapest. Cost of a supernode: its entries plus its rows
+/// (the gather or scatter) plus a constant for the per-supernode overhead.
+SweepPlan plan_split(const SupernodalFactor& L) {
+  SweepPlan plan;
+  const Index ns = L.nsuper;
+  std::vector<Index> super_of(static_cast<std::size_t>(L.n)), parent(static_cast<std::size_t>(ns), -1), first(static_cast<std::size_t>(ns));
+  std::vector<double> cost(static_cast<std::size_t>(ns)), subtree(static_cast<std::size_t>(ns));
+  std::vector<std::vector<Index>> children(static_cast<std::size_t>(ns));
+  std::vector<Index> roots;
+  double total = 0.0;
+  std::iota(first.begin(), first.end(), Index{0});
+  for (Index sn = 0; sn < ns; ++sn)
+    for (Index k = L.super[sn]; k < L.super[sn + 1]; ++k) super_of[static_cast<std::size_t>(k)] = sn;
+  for (Index sn = 0; sn < ns; ++sn) {
+    const auto u = static_cast<std::size_t>(sn);
+    const Index ncol = L.super[sn + 1] - L.super[sn], nrow = L.pi[sn + 1] - L.pi[sn];
+    cost[u] = static_cast<double>(ncol * nrow + nrow + 16);
+    total += cost[u];
+    subtree[u] += cost[u];
+    if (nrow > ncol) {
+      const Index p = super_of[static_cast<std::size_t>(L.rows[L.pi[sn] + ncol])];
+      if (p <= sn) return plan;  // not a postordered tree: no split
+      parent[u] = p;
+      subtree[static_cast<std::size_t>(p)] += subtree[u];
+      first[static_cast<std::size_t>(p)] = std::min(first[static_cast<std::size_t>(p)], first[u]);
+      children[static_cast<std::size_t>(p)].push_back(sn);
+    } else {
+      roots.push_back(sn);
+    }
+  }
+  if (total < static_cast<double>(min_split_cost)) return plan;
+  // A subtree is the range [first, root] only in postorder: check that each range holds just
+  // the subtree's supernodes.
+  std::vector<Index> size(static_cast<std::size_t>(ns), 1);
+  for (Index sn = 0; sn < ns; ++sn)
+    if (parent[static_cast<std::size_t>(sn)] >= 0) size[static_cast<std::size_t>(parent[static_cast<std::size_t>(sn)])] += size[static_cast<std::size_t>(sn)];
+  for (Index sn = 0; sn < ns; ++sn)
+    if (sn - first[static_cast<std::size_t>(sn)] + 1 != size[static_cast<std::size_t>(sn)]) return plan;
+
+  std::vector<Index> frontier = roots, top, best_groups[2], best_top;
+  double top_cost = 0.0, best = total;
+  auto heavier = [&](Index a, Index b) { return subtree[static_cast<std::size_t>(a)] > subtree[static_cast<std::size_t>(b)] || (subtree[static_cast<std::size_t>(a)] == subtree[static_cast<std::size_t>(b)] && a < b); };
+  for (int round = 0; round < 256 && !frontier.empty(); ++round) {
+    std::sort(frontier.begin(), frontier.end(), heavier);
+    std::vector<Index> groups[2];
+    double load[2] = {0.0, 0.0};
+    for (Index root : frontier) {
+      const int g = load[1] < load[0] ? 1 : 0;
+      groups[g].push_back(root);
+      load[g] += subtree[static_cast<std::size_t>(root)];
+    }
+    const double span = std::max(load[0], load[1]) + top_cost;
+    if (span < best && !groups[1].empty()) {
+      best = span;
+      best_groups[0] = groups[0];
+      best_groups[1] = groups[1];
+      best_top = top;
+    }
+    if (top_cost > 0.5 * total) break;
+    const Index heaviest = frontier.front();  // off to the top, its children to the frontier
+    frontier.erase(frontier.begin());
+    top.push_back(heaviest);
+    top_cost += cost[static_cast<std::size_t>(heaviest)];
+    for (Index c : children[static_cast<std::size_t>(heaviest)]) frontier.push_back(c);
+  }
+  if (best > max_split_fraction * total) return plan;
+
+  for (int g = 0; g < 2; ++g) {
+    for (Index root : best_groups[g]) plan.group_ranges[g].push_back({first[static_cast<std::size_t>(root)], root});
+    std::sort(plan.group_ranges[g].begin(), plan.group_ranges[g].end());
+  }
+  plan.top = best_top;
+  std::sort(plan.top.begin(), plan.top.end());
+  std::vector<Index> top_index(static_cast<std::size_t>(L.n), -1);
+  for (Index sn : plan.top)
+    for (Index k = L.super[sn]; k < L.super[sn + 1]; ++k) {
+      top_index[static_cast<std::size_t>(k)] = static_cast<Index>(plan.top_columns.size());
+      plan.top_columns.push_back(k);
+    }
+  const Index n_top = static_cast<Index>(plan.top_columns.size());
+  plan.forward_rows.assign(L.rows, L.rows + L.pi[ns]);
+  for (int g = 0; g < 2; ++g)
+    for (const auto& [lo, hi] : plan.group_ranges[g])
+      for (Index sn = lo; sn <= hi; ++sn) {
+        const Index ncol = L.super[sn + 1] - L.super[sn];
+        for (Index q = L.pi[sn] + ncol; q < L.pi[sn + 1]; ++q) {
+          const Index t = top_index[static_cast<std::size_t>(L.rows[q])];
+          if (t >= 0) plan.forward_rows[static_cast<std::size_t>(q)] = L.n + g * n_top + t;
+        }
+      }
+  plan.split = true;
+  return plan;
+}
+
 }  // namespace
 
 void prepare_sweeps(const SupernodalFactor& L, SweepWorkspace& work) {
@@ -98,50 +244,50 @@ void prepare_sweeps(const SupernodalFactor& L, SweepWorkspace& work) {
     for (Index j = 0; j < ncol; ++j) work.inverse_diagonal[static_cast<std::size_t>(k1 + j)] = 1.0 / column[j * nrow + j];
     widest = std::max(widest, nrow);
   }
-  work.w.resize(static_cast<std::size_t>(L.n));
-  work.block.resize(static_cast<std::size_t>(widest));
+  work.plan = plan_split(L);
+  work.w.resize(static_cast<std::size_t>(L.n) + 2 * work.plan.top_columns.size());
+  for (auto& block : work.block) block.resize(static_cast<std::size_t>(widest));
 }
 
 void supernodal_solve(const SupernodalFactor& L, SweepWorkspace& work, const Eigen::VectorXd& b,
                       Eigen::VectorXd& x) {
   double* w = work.w.data();
-  double* t = work.block.data();
   const double* inverse_diagonal = work.inverse_diagonal.data();
+  const SweepPlan& plan = work.plan;
   for (Index k = 0; k < L.n; ++k) w[k] = b[L.perm ? L.perm[k] : k];
-  for (Index sn = 0; sn < L.nsuper; ++sn) {  // L z = P b
-    const Index k1 = L.super[sn], ncol = L.super[sn + 1] - k1, nrow = L.pi[sn + 1] - L.pi[sn];
-    const double* column = L.values + L.px[sn];
-    const Index* r = L.rows + L.pi[sn];
-    const double* inverse = inverse_diagonal + k1;
-    if (ncol == 1) {
-      const double z = w[k1] * inverse[0];
-      w[k1] = z;
-      for (Index i = 1; i < nrow; ++i) w[r[i]] -= column[i] * z;
-      continue;
+  if (!plan.split) {
+    double* t = work.block[0].data();
+    for (Index sn = 0; sn < L.nsuper; ++sn) forward_supernode(L, L.rows, sn, inverse_diagonal, w, t);  // L z = P b
+    for (Index sn = L.nsuper; sn-- > 0;) backward_supernode(L, sn, inverse_diagonal, w, t);  // L' y = z
+  } else {
+    const Index n_top = static_cast<Index>(plan.top_columns.size());
+    std::fill(w + L.n, w + L.n + 2 * n_top, 0.0);
+    auto forward_group = [&](int g) {
+      double* t = work.block[g].data();
+      for (const auto& [lo, hi] : plan.group_ranges[g])
+        for (Index sn = lo; sn <= hi; ++sn) forward_supernode(L, plan.forward_rows.data(), sn, inverse_diagonal, w, t);
+    };
+    auto backward_group = [&](int g) {
+      double* t = work.block[g].data();
+      for (auto range = plan.group_ranges[g].rbegin(); range != plan.group_ranges[g].rend(); ++range)
+        for (Index sn = range->second; sn >= range->first; --sn) backward_supernode(L, sn, inverse_diagonal, w, t);
+    };
+#pragma omp task default(none) shared(forward_group)
+    forward_group(1);
+    forward_group(0);
+#pragma omp taskwait
+    for (Index k = 0; k < n_top; ++k) {
+      double& top_row = w[plan.top_columns[static_cast<std::size_t>(k)]];
+      top_row += w[L.n + k];
+      top_row += w[L.n + n_top + k];
     }
-    std::copy(w + k1, w + k1 + ncol, t);
-    std::fill(t + ncol, t + nrow, 0.0);
-    for (Index j0 = 0; j0 < ncol; j0 += sweep_block)
-      with_width(std::min(sweep_block, ncol - j0), [&](auto width) { forward_block<width()>(column, nrow, j0, inverse, t); });
-    std::copy(t, t + ncol, w + k1);
-    for (Index i = ncol; i < nrow; ++i) w[r[i]] += t[i];
-  }
-  for (Index sn = L.nsuper; sn-- > 0;) {  // L' y = z
-    const Index k1 = L.super[sn], ncol = L.super[sn + 1] - k1, nrow = L.pi[sn + 1] - L.pi[sn];
-    const double* values = L.values + L.px[sn];
-    const Index* r = L.rows + L.pi[sn];
-    const double* inverse = inverse_diagonal + k1;
-    if (ncol == 1) {
-      double y = w[k1];
-      for (Index i = 1; i < nrow; ++i) y -= values[i] * w[r[i]];
-      w[k1] = y * inverse[0];
-      continue;
-    }
-    std::copy(w + k1, w + k1 + ncol, t);
-    for (Index i = ncol; i < nrow; ++i) t[i] = w[r[i]];
-    for (Index j0 = (ncol - 1) / sweep_block * sweep_block; j0 >= 0; j0 -= sweep_block)
-      with_width(std::min(sweep_block, ncol - j0), [&](auto width) { backward_block<width()>(values, nrow, j0, inverse, t); });
-    std::copy(t, t + ncol, w + k1);
+    double* t = work.block[0].data();
+    for (Index sn : plan.top) forward_supernode(L, L.rows, sn, inverse_diagonal, w, t);
+    for (auto sn = plan.top.rbegin(); sn != plan.top.rend(); ++sn) backward_supernode(L, *sn, inverse_diagonal, w, t);
+#pragma omp task default(none) shared(backward_group)
+    backward_group(1);
+    backward_group(0);
+#pragma omp taskwait
   }
   x.resize(L.n);
   for (Index k = 0; k < L.n; ++k) x[L.perm ? L.perm[k] : k] = w[k];

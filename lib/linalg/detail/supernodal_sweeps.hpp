@@ -36,18 +36,44 @@ struct SupernodalFactor {
   const double* values = nullptr;      ///< column-major blocks
 };
 
+/// How the sweeps split the elimination tree in two (set by prepare_sweeps()).
+///
+/// Subtrees of the supernodal elimination tree touch disjoint rows except their common
+/// ancestors' (the top). The plan takes the top supernodes off the tree until the subtrees left
+/// fall into two groups of about equal work; each group is swept as an OpenMP task (run inline
+/// outside a parallel region), the top alone between the two sweeps. The forward sweep of a
+/// group adds its updates of the top rows into the group's own accumulators (rows remapped past
+/// n), summed into the top rows in a fixed order afterwards: the same operations in the same
+/// order whichever thread runs a group, so one thread and two give the same bits.
+struct SweepPlan {
+  /// Supernode ranges [first, last] (each a subtree, in postorder) of each group.
+  std::vector<std::pair<std::int64_t, std::int64_t>> group_ranges[2];
+  /// The top supernodes, ascending.
+  std::vector<std::int64_t> top;
+  /// Top columns, ascending; the accumulators of group g for top column top_columns[k] are
+  /// w[n + g top_columns.size() + k].
+  std::vector<std::int64_t> top_columns;
+  /// Row indices for the forward sweep (the factor's, top rows of group supernodes remapped).
+  std::vector<std::int64_t> forward_rows;
+  /// False: no useful split (small or chain-like tree); the sweeps run in one piece.
+  bool split = false;
+};
+
 /// Work space of the sweeps, kept between solves with the same factor.
 struct SweepWorkspace {
   std::vector<double> inverse_diagonal;  ///< 1 / L(j, j), set by prepare_sweeps()
-  std::vector<double> w;                 ///< permuted right-hand side, then solution
-  std::vector<double> block;             ///< one supernode's rows
+  std::vector<double> w;                 ///< permuted right-hand side, then solution (+ accumulators)
+  std::vector<double> block[2];          ///< one supernode's rows, per group
+  SweepPlan plan;
 };
 
 /// Fills `work.inverse_diagonal` and sizes the work vectors for `L`; call once per factor.
 void prepare_sweeps(const SupernodalFactor& L, SweepWorkspace& work);
 
 /// x = A^-1 b by the forward sweep L z = P b and the backward sweep L' y = z, x = P' y.
-/// Deterministic: the same operations in the same order for a given factor and build.
+/// Deterministic: the same operations in the same order for a given factor and build, for any
+/// number of threads. Called inside an OpenMP parallel region (e.g. from a `single` block), the
+/// two groups of the plan run as tasks of that team; elsewhere in sequence.
 void supernodal_solve(const SupernodalFactor& L, SweepWorkspace& work, const Eigen::VectorXd& b,
                       Eigen::VectorXd& x);
 

@@ -6,6 +6,7 @@
 #include "linalg_test_support.hpp"
 
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include <cmath>
 #include <numbers>
@@ -291,5 +292,38 @@ TEST_CASE("linalg: a factor's later solves skip the residual once its first was 
       CHECK(relative_residual(A, b, x) <= 1e-14);
       CHECK((x - y).norm() / y.norm() <= 1e-12);
     }
+  }
+}
+
+TEST_CASE("linalg: a solve inside a two-thread team splits the sweeps and gives the same bits",
+          "[linalg]") {
+  // The sweeps of a large enough factor run the two halves of its elimination tree as OpenMP
+  // tasks (supernodal_sweeps.hpp, SweepPlan). Called from a `single` block of a two-thread team,
+  // they may run on either thread; called outside, in sequence. Either way the same operations
+  // in the same order: the solutions are compared for equality, not within a tolerance.
+  PfvLikeParams pp;
+  pp.n_points = 6000;  // about the oedometer case's 5 600 cells
+  const PfvLikeSystem sys = pfv_like_system(pp);
+  SolverParams p;
+  p.kind = SolverKind::cholmod;
+  auto solver = SpdSolver::create(p, sys.matrix.rows());
+  REQUIRE(solver->compute(sys.matrix).ok());
+  Eigen::VectorXd serial;
+  REQUIRE(solver->solve(sys.rhs, serial).ok());
+  CHECK(relative_residual(sys.matrix, sys.rhs, serial) <= 1e-14);
+  for (int round = 0; round < 20; ++round) {
+    Eigen::VectorXd teamed;
+    bool ok = false;
+    int team = 0;
+#pragma omp parallel num_threads(2)
+#pragma omp single
+    {
+      team = omp_get_num_threads();
+      ok = solver->solve(sys.rhs, teamed).ok();
+    }
+    REQUIRE(ok);
+    CHECK(team == 2);
+    REQUIRE(teamed.size() == serial.size());
+    CHECK((teamed.array() == serial.array()).all());
   }
 }

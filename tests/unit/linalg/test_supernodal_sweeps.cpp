@@ -100,3 +100,90 @@ TEST_CASE("linalg: the supernodal sweeps solve with factors of every supernode w
     }
   }
 }
+
+namespace {
+
+/// Two uncoupled blocks of k unknowns and a separator of s coupled to both: the dense factor
+/// laid out as three supernodes A = [0, k), B = [k, 2k) (each with the separator's rows below)
+/// and S = [2k, 2k + s), an elimination tree of two leaves under one root.
+struct ArrowFactor {
+  Eigen::MatrixXd A;
+  std::vector<std::int64_t> super, pi, px, rows;
+  std::vector<double> values;
+  SupernodalFactor view() const {
+    SupernodalFactor L;
+    L.n = super.back();
+    L.nsuper = 3;
+    L.super = super.data();
+    L.pi = pi.data();
+    L.px = px.data();
+    L.rows = rows.data();
+    L.values = values.data();
+    return L;
+  }
+};
+
+ArrowFactor arrow_factor(Eigen::Index k, Eigen::Index s) {
+  const Eigen::Index n = 2 * k + s;
+  ArrowFactor f;
+  f.A = spd_matrix(n, 3);
+  f.A.block(0, k, k, k).setZero();  // the two blocks do not touch
+  f.A.block(k, 0, k, k).setZero();
+  f.A.diagonal().array() += f.A.cwiseAbs().rowwise().sum().array();  // still SPD: diagonally dominant
+  const Eigen::MatrixXd factor = f.A.llt().matrixL();
+  f.super = {0, k, 2 * k, n};
+  f.pi = {0, k + s, 2 * (k + s), 2 * (k + s) + s};
+  for (Eigen::Index block = 0; block < 2; ++block) {
+    f.px.push_back(static_cast<std::int64_t>(f.values.size()));
+    for (Eigen::Index i = 0; i < k; ++i) f.rows.push_back(block * k + i);
+    for (Eigen::Index i = 0; i < s; ++i) f.rows.push_back(2 * k + i);
+    for (Eigen::Index j = block * k; j < (block + 1) * k; ++j) {
+      for (Eigen::Index i = block * k; i < (block + 1) * k; ++i) f.values.push_back(factor(i, j));
+      for (Eigen::Index i = 2 * k; i < n; ++i) f.values.push_back(factor(i, j));
+    }
+  }
+  f.px.push_back(static_cast<std::int64_t>(f.values.size()));
+  for (Eigen::Index i = 0; i < s; ++i) f.rows.push_back(2 * k + i);
+  for (Eigen::Index j = 2 * k; j < n; ++j)
+    for (Eigen::Index i = 2 * k; i < n; ++i) f.values.push_back(factor(i, j));
+  f.px.push_back(static_cast<std::int64_t>(f.values.size()));
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("linalg: the sweeps split a two-leaf elimination tree and give the same bits on two threads",
+          "[linalg]") {
+  // Large enough to be split (min_split_cost): two leaves of 160 columns, a root of 24.
+  const ArrowFactor f = arrow_factor(160, 24);
+  const SupernodalFactor L = f.view();
+  SweepWorkspace work;
+  prepare_sweeps(L, work);
+  REQUIRE(work.plan.split);
+  CHECK(work.plan.top == std::vector<std::int64_t>{2});
+  CHECK(work.plan.top_columns.size() == 24);
+  CHECK(work.plan.group_ranges[0].size() == 1);
+  CHECK(work.plan.group_ranges[1].size() == 1);
+  const Eigen::VectorXd exact = test::random_vector(L.n, 8);
+  const Eigen::VectorXd b = f.A * exact;
+  Eigen::VectorXd serial;
+  supernodal_solve(L, work, b, serial);
+  CHECK((serial - exact).norm() / exact.norm() <= 1e-12);  // as the test above
+  for (int round = 0; round < 20; ++round) {
+    Eigen::VectorXd teamed;
+#pragma omp parallel num_threads(2)
+#pragma omp single
+    supernodal_solve(L, work, b, teamed);
+    CHECK((teamed.array() == serial.array()).all());
+  }
+
+  // A small factor stays in one piece.
+  const ArrowFactor small = arrow_factor(20, 4);
+  SweepWorkspace small_work;
+  prepare_sweeps(small.view(), small_work);
+  CHECK_FALSE(small_work.plan.split);
+  Eigen::VectorXd x;
+  const Eigen::VectorXd y = test::random_vector(small.view().n, 9);
+  supernodal_solve(small.view(), small_work, small.A * y, x);
+  CHECK((x - y).norm() / y.norm() <= 1e-12);
+}
