@@ -11,13 +11,16 @@
 # step of both codes (default 9.73e-7 s, pore2field's automatic coupled step on 797043e's
 # packing; on another packing set it to the dt of pore2field's `coupled run` line: 1.03e-6 s on
 # 99421f0's).
+# ONE_THREAD=1 adds a run of <pore2field> with coupling.threads: 1 (label "one") to each round.
 # Prints one line per run; the Terzaghi errors of Yade's runs: terzaghi_compare.py (see
 # benchmarks/results/oedometer_yade.md).
 set -euo pipefail
 rounds=$1 new=$2 old=${3:-}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 pack=${PACK:-/tmp/oedo_pack/pack} out=${OUT:-/tmp/p2f_b2b} dt=${DT:-9.73e-7}
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 OMP_WAIT_POLICY=passive
+# No OMP_WAIT_POLICY=passive: coupling.threads 2 hands work to the other thread at every step,
+# and a sleeping thread costs the wake-up each time (0.29 against 0.24 ms per step).
+export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 mkdir -p "$out"
 config() {  # <output dir>: the case loading the packing file, one DEM thread
   sed -e "s|^    kind: pack$|    kind: load\n    packing: $pack.h5|" -e "s|^  directory: p2f_out$|  directory: $1|" \
@@ -25,6 +28,7 @@ config() {  # <output dir>: the case loading the packing file, one DEM thread
   printf 'dem:\n  threads: 1\n'
 }
 config "$out/new" > "$out/new.yaml"
+config "$out/one" | sed 's|^  threads: 2 .*|  threads: 1|' > "$out/one.yaml"
 [ -n "$old" ] && config "$out/old" > "$out/old.yaml"
 load() { cut -d' ' -f1 /proc/loadavg; }
 yade_run() {
@@ -38,6 +42,7 @@ p2f_run() {  # <round> <label> <binary>
 for r in $(seq 1 "$rounds"); do
   if [ $((r % 2)) = 1 ]; then yade_run "$r"; fi
   p2f_run "$r" new "$new"
+  [ -n "${ONE_THREAD:-}" ] && p2f_run "$r" one "$new"
   [ -n "$old" ] && p2f_run "$r" old "$old"
   if [ $((r % 2)) = 0 ]; then yade_run "$r"; fi
 done

@@ -252,19 +252,27 @@ void DemEngine::update_time_step() {
   }
 }
 
-void DemEngine::compute_contact_forces() {
+void DemEngine::contact_pass() {
   if (needs_rebuild_) rebuild();
   const auto& law = detail::kernels_of(params_.contact_law);
   const detail::ForceInput in = force_input();
   law.sphere_sphere(in, pairs_);
   law.sphere_wall(in, wall_slots_);
+}
+
+void DemEngine::compute_contact_forces() {
+  contact_pass();
+  gather_contact_forces();
   contact_forces_ready_ = true;
 }
 
 Status DemEngine::step() {
-  if (!contact_forces_ready_) compute_contact_forces();
+  // Called ahead (compute_contact_forces), the slots were summed per sphere then; otherwise the
+  // sums are taken inside the integration's loop (one pass over the spheres, not two).
+  const bool gathered = contact_forces_ready_;
+  if (!gathered) contact_pass();
   contact_forces_ready_ = false;
-  gather_and_integrate();
+  integrate(gathered);
   move_walls();
   time_ += dt_;
   ++step_count_;
@@ -287,13 +295,46 @@ Status DemEngine::step() {
   return {};
 }
 
-void DemEngine::gather_and_integrate() {
+// Inlined into both loops (a call per sphere cost the dry step ~10 %).
+[[gnu::always_inline]] inline void DemEngine::contact_sums(std::size_t i, Vec3& f, Vec3& t) const {
+  const PairContacts& c = pairs_;
+  const WallContacts& wc = wall_slots_;
+  const Real r = spheres_.radius[i];
+  f = Vec3::Zero();
+  t = Vec3::Zero();
+  // Apart slots hold zero force and moment: summing them without a branch is cheaper than a
+  // mispredicted test (40 % of the slots, in no order).
+  for (Index s = c.first_start[i]; s < c.first_start[i + 1]; ++s) {
+    const std::size_t k = static_cast<std::size_t>(s);
+    f -= c.force[k];
+    t -= (r - 0.5 * c.overlap[k]) * c.moment[k];
+  }
+  for (Index q = c.second_start[i]; q < c.second_start[i + 1]; ++q) {
+    const std::size_t k = static_cast<std::size_t>(c.by_second[static_cast<std::size_t>(q)]);
+    f += c.force[k];
+    t -= (r - 0.5 * c.overlap[k]) * c.moment[k];
+  }
+  for (Index s = wc.particle_start[i]; s < wc.particle_start[i + 1]; ++s) {
+    const std::size_t k = static_cast<std::size_t>(s);
+    f += wc.force[k];
+    t += (r - 0.5 * wc.overlap[k]) * wc.moment[k];
+  }
+}
+
+void DemEngine::gather_contact_forces() {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(spheres_.n());
+  contact_force_.resize(spheres_.n());
+  contact_torque_.resize(spheres_.n());
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::ptrdiff_t p = 0; p < n; ++p)
+    contact_sums(static_cast<std::size_t>(p), contact_force_[static_cast<std::size_t>(p)], contact_torque_[static_cast<std::size_t>(p)]);
+}
+
+void DemEngine::integrate(bool gathered) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(spheres_.n());
   const Real dt = dt_;
   const Real lambda = params_.damping;
   const Vec3 g = params_.gravity;
-  const PairContacts& c = pairs_;
-  const WallContacts& wc = wall_slots_;
   auto& sp = spheres_;
   Real travel2 = 0.0, growth = 0.0, kinetic = 0.0, work = 0.0, potential = 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads_) \
@@ -301,23 +342,12 @@ void DemEngine::gather_and_integrate() {
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     const std::size_t i = static_cast<std::size_t>(p);
     const Real r = sp.radius[i];
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    // Apart slots hold zero force and moment: summing them without a branch is cheaper than
-    // a mispredicted test (40 % of the slots, in no order).
-    for (Index s = c.first_start[i]; s < c.first_start[i + 1]; ++s) {
-      const std::size_t k = static_cast<std::size_t>(s);
-      f -= c.force[k];
-      t -= (r - 0.5 * c.overlap[k]) * c.moment[k];
-    }
-    for (Index q = c.second_start[i]; q < c.second_start[i + 1]; ++q) {
-      const std::size_t k = static_cast<std::size_t>(c.by_second[static_cast<std::size_t>(q)]);
-      f += c.force[k];
-      t -= (r - 0.5 * c.overlap[k]) * c.moment[k];
-    }
-    for (Index s = wc.particle_start[i]; s < wc.particle_start[i + 1]; ++s) {
-      const std::size_t k = static_cast<std::size_t>(s);
-      f += wc.force[k];
-      t += (r - 0.5 * wc.overlap[k]) * wc.moment[k];
+    Vec3 f, t;
+    if (gathered) {
+      f = contact_force_[i];
+      t = contact_torque_[i];
+    } else {
+      contact_sums(i, f, t);
     }
     const Real m = sp.mass[i], inertia = sp.inertia[i];
     const Real dt_m = dt / m, dt_i = dt / inertia;

@@ -66,8 +66,8 @@ class DemEngine {
   Status run(std::int64_t n_steps, Progress* progress = nullptr);
   /// Advances one step.
   Status step();
-  /// The contact forces of the coming step, ahead of step(): the neighbour rebuild if due and
-  /// the sphere-sphere and sphere-wall passes. They read positions, velocities and radii only,
+  /// The contact forces of the coming step, ahead of step(): the neighbour rebuild if due, the
+  /// sphere-sphere and sphere-wall passes and each sphere's sum of them. They read positions, velocities and radii only,
   /// so the caller may run them beside work that sets the external forces (the coupled cycle's
   /// fluid solve, on another thread); the next step() then uses them instead of computing them.
   void compute_contact_forces();
@@ -133,7 +133,15 @@ class DemEngine {
   void sort_spatially();
   void rebuild();
   void update_time_step();
-  void gather_and_integrate();
+  /// Neighbour rebuild if due, then the sphere-sphere and sphere-wall passes (the slots).
+  void contact_pass();
+  /// Sphere i's sum of its slots' forces f and moments t.
+  void contact_sums(std::size_t i, Vec3& f, Vec3& t) const;
+  /// contact_sums() of every sphere into contact_force_ and contact_torque_.
+  void gather_contact_forces();
+  /// Adds the external forces and gravity to the contact sums (those of gather_contact_forces()
+  /// when `gathered`, else taken here) and advances the spheres.
+  void integrate(bool gathered);
   void move_walls();
   Status check_stability();
   Real kinetic_energy() const;
@@ -157,6 +165,9 @@ class DemEngine {
   std::int64_t n_rebuilds_ = 0;
   bool needs_rebuild_ = true;
   bool contact_forces_ready_ = false;  ///< compute_contact_forces() ran for the coming step.
+  // The contact forces and moments summed per sphere for the coming step (recomputed every
+  // step: not part of the snapshot).
+  std::vector<Vec3> contact_force_, contact_torque_;
   // Verlet reference state: positions and radii at the last rebuild, the largest displacement
   // plus growth since, and the walls' largest displacement since.
   std::vector<Vec3> reference_position_;
