@@ -16,6 +16,11 @@
 /// forward, one store) of the work vector, and the backward dot products run in SIMD lanes.
 /// 162-190 us per solve against 222-228 us for the previous sweeps (plain loops up to 8
 /// columns, Eigen's triangular solve and gemv above), in the same process.
+///
+/// Two threads: the elimination tree's subtrees below the top separator are split in two
+/// groups of about equal work (SweepPlan; on that factor the longer group plus the top is 66 %
+/// of the whole), swept as OpenMP tasks when the caller is inside a parallel region:
+/// bench_pressure_solve 120-130 us per solve in a 2-thread team against 154-197 us alone.
 
 #include <Eigen/Core>
 
