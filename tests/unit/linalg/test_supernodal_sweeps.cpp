@@ -25,15 +25,14 @@ Eigen::MatrixXd spd_matrix(Eigen::Index n, unsigned seed) {
   return A;
 }
 
-/// The dense factor L of P A P' split into two supernodes: columns [0, k) with all n rows
-/// (rows [k, n) are the block below, scattered into the second supernode), then [k, n).
-struct TwoSupernodes {
+/// A supernodal factor laid out by hand, in the arrays SupernodalFactor views.
+struct HandFactor {
   std::vector<std::int64_t> super, pi, px, rows, perm;
   std::vector<double> values;
-  SupernodalFactor view(bool permuted) const {
+  SupernodalFactor view(bool permuted = false) const {
     SupernodalFactor L;
     L.n = super.back();
-    L.nsuper = 2;
+    L.nsuper = static_cast<std::int64_t>(super.size()) - 1;
     L.perm = permuted ? perm.data() : nullptr;
     L.super = super.data();
     L.pi = pi.data();
@@ -44,9 +43,11 @@ struct TwoSupernodes {
   }
 };
 
-TwoSupernodes split_factor(const Eigen::MatrixXd& factor, Eigen::Index k, std::vector<std::int64_t> perm) {
+/// The dense factor L of P A P' split into two supernodes: columns [0, k) with all n rows
+/// (rows [k, n) are the block below, scattered into the second supernode), then [k, n).
+HandFactor split_factor(const Eigen::MatrixXd& factor, Eigen::Index k, std::vector<std::int64_t> perm) {
   const Eigen::Index n = factor.rows();
-  TwoSupernodes f;
+  HandFactor f;
   f.super = {0, k, n};
   f.pi = {0, n, n + (n - k)};
   f.px = {0, n * k, n * k + (n - k) * (n - k)};
@@ -83,7 +84,7 @@ TEST_CASE("linalg: the supernodal sweeps solve with factors of every supernode w
         // A permutation of 5 i + 3 mod n is one only when gcd(5, n) = 1: skip the others.
         if (permuted && n % 5 == 0) continue;
         const Eigen::MatrixXd factor = PAP.llt().matrixL();
-        const TwoSupernodes f = split_factor(factor, k, perm);
+        const HandFactor f = split_factor(factor, k, perm);
         const SupernodalFactor L = f.view(permuted);
         SweepWorkspace work;
         prepare_sweeps(L, work);
@@ -106,21 +107,8 @@ namespace {
 /// Two uncoupled blocks of k unknowns and a separator of s coupled to both: the dense factor
 /// laid out as three supernodes A = [0, k), B = [k, 2k) (each with the separator's rows below)
 /// and S = [2k, 2k + s), an elimination tree of two leaves under one root.
-struct ArrowFactor {
+struct ArrowFactor : HandFactor {
   Eigen::MatrixXd A;
-  std::vector<std::int64_t> super, pi, px, rows;
-  std::vector<double> values;
-  SupernodalFactor view() const {
-    SupernodalFactor L;
-    L.n = super.back();
-    L.nsuper = 3;
-    L.super = super.data();
-    L.pi = pi.data();
-    L.px = px.data();
-    L.rows = rows.data();
-    L.values = values.data();
-    return L;
-  }
 };
 
 ArrowFactor arrow_factor(Eigen::Index k, Eigen::Index s) {
