@@ -116,7 +116,16 @@ DemEngine DemEngine::restore(EngineSnapshot snapshot) {
   return e;
 }
 
+void DemEngine::require_no_forces_ahead(std::string_view what) const {
+  if (contact_forces_ready_)
+    throw RunError(fmt::format("dem: {} between compute_contact_forces() and step(): the contact forces of "
+                               "step {} were computed ahead (and their tangential history advanced) for the "
+                               "state before it",
+                               what, step_count_));
+}
+
 EngineSnapshot DemEngine::snapshot() const {
+  require_no_forces_ahead("snapshot");
   EngineSnapshot s;
   s.spheres = spheres_;
   s.material = material_;
@@ -504,11 +513,13 @@ std::size_t DemEngine::n_wall_contacts() const {
 void DemEngine::set_friction_angle(Real phi) {
   if (!(phi >= 0.0 && phi < std::numbers::pi / 2))
     throw InputError(fmt::format("dem: friction angle {} rad must be in [0, pi/2)", phi));
+  require_no_forces_ahead("set_friction_angle");
   material_.friction_angle = phi;
 }
 
 void DemEngine::scale_radii(Real factor) {
   if (!(factor > 0.0 && std::isfinite(factor))) throw RunError(fmt::format("dem: radius factor {} must be > 0", factor));
+  require_no_forces_ahead("scale_radii");
   // Growth does work: the normal elastic energy it creates (exact, from the geometry before and
   // after; the candidate slots hold every pair growth can bring into contact until the next
   // rebuild) and the kinetic and potential energy the added mass carries.

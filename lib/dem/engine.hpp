@@ -25,6 +25,7 @@
 #include "particles/particle_set.hpp"
 
 #include <cstdint>
+#include <string_view>
 
 namespace p2f::dem {
 
@@ -70,6 +71,9 @@ class DemEngine {
   /// sphere-sphere and sphere-wall passes and each sphere's sum of them. They read positions, velocities and radii only,
   /// so the caller may run them beside work that sets the external forces (the coupled cycle's
   /// fluid solve, on another thread); the next step() then uses them instead of computing them.
+  /// The pass also advances the slots' tangential history, so it cannot be redone: between it
+  /// and step(), changing what it depends on (invalidate_neighbours, wall_params, the friction
+  /// angle, the radii) or taking a snapshot throws RunError.
   void compute_contact_forces();
 
   const particles::ParticleSet& particles() const { return spheres_; }
@@ -77,11 +81,17 @@ class DemEngine {
   /// invalidate_neighbours().
   particles::ParticleSet& particles() { return spheres_; }
   /// Forces a neighbour-list rebuild at the next step.
-  void invalidate_neighbours() { needs_rebuild_ = true; }
+  void invalidate_neighbours() {
+    require_no_forces_ahead("invalidate_neighbours");
+    needs_rebuild_ = true;
+  }
 
   const WallState& walls() const { return walls_; }
   /// Wall controls; may be changed between steps (e.g. switch a wall to stress control).
-  WallParams& wall_params() { return wall_params_; }
+  WallParams& wall_params() {
+    require_no_forces_ahead("wall_params");
+    return wall_params_;
+  }
   const PairContacts& contacts() const { return pairs_; }
   const WallContacts& wall_contacts() const { return wall_slots_; }
   const particles::Material& material() const { return material_; }
@@ -130,6 +140,8 @@ class DemEngine {
  private:
   DemEngine() = default;  // for restore()
   detail::ForceInput force_input() const;
+  /// RunError naming `what` when compute_contact_forces() ran and step() has not yet.
+  void require_no_forces_ahead(std::string_view what) const;
   void sort_spatially();
   void rebuild();
   void update_time_step();

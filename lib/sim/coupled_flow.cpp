@@ -355,7 +355,11 @@ Real CoupledFlow::estimate_drag_rate(Mesh& m, Real dt, const pfv::BoundaryCondit
   return 1.1 * lambda;
 }
 
-void CoupledFlow::before_step(dem::DemEngine& engine) {
+void CoupledFlow::before_step(dem::DemEngine& engine) { update(engine, true); }
+
+void CoupledFlow::final_update(dem::DemEngine& engine) { update(engine, false); }
+
+void CoupledFlow::update(dem::DemEngine& engine, bool step_follows) {
   bool fresh = false;
   if (pending_.valid()) {
     if (engine.step_count() >= pending_swap_step_) {  // put in place, waiting if not ready
@@ -377,7 +381,7 @@ void CoupledFlow::before_step(dem::DemEngine& engine) {
   // Between solves the forces of the last one stay in the engine's external forces.
   if (!fresh && last_solve_step_ >= 0 && engine.step_count() - last_solve_step_ < solve_interval_) return;
   last_solve_step_ = engine.step_count();
-  const bool overlap = coupling_.threads >= 2;
+  const bool overlap = coupling_.threads >= 2 && step_follows;
   if (!overlap) {
     solve_and_load(engine);
     return;

@@ -141,6 +141,10 @@ class CoupledFlow {
   /// forces (fluid + buoyancy) and the walls' fluid loads. Throws RunError for a fixed time
   /// step above the coupled stable step, or when the pressure solve fails.
   void before_step(dem::DemEngine& engine);
+  /// The same update for the engine's state as it is when no step follows (the end of a
+  /// stage): with coupling.threads 2, before_step() also computes the coming step's contact
+  /// forces ahead, which only a step may consume (DemEngine::compute_contact_forces).
+  void final_update(dem::DemEngine& engine);
   /// Rebuilds the mesh, geometry, operators and pressure system for the engine's current state.
   void remesh(dem::DemEngine& engine);
 
@@ -184,6 +188,9 @@ class CoupledFlow {
   /// The engine's spheres at the positions and radii of `source` (RunError when the counts differ).
   static particles::Packing stored_packing(const MeshSource& source, const dem::DemEngine& engine);
   bool remesh_due(const dem::DemEngine& engine) const;
+  /// before_step() or final_update(): remesh if due, solve if due; `step_follows` allows
+  /// the contact forces ahead.
+  void update(dem::DemEngine& engine, bool step_follows);
   /// The solve of this step: volume rates, pressures, the spheres' and walls' fluid loads.
   void solve_and_load(dem::DemEngine& engine);
   void locate_sources();  // point sources and face flows on the current mesh

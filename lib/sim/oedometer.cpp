@@ -84,7 +84,7 @@ void continue_consolidation(dem::DemEngine& engine, CoupledFlow& flow, const Con
     ++r.steps;
     if (!r.status.ok()) break;
   }
-  flow.before_step(engine);
+  flow.final_update(engine);
   record();
   r.worst_mass_balance = flow.worst_mass_balance();
 }

@@ -278,7 +278,7 @@ StageReport run_flow(State& s, const RunSettings& in, const StageParams& st, io:
     ++n;
     if (!status.ok()) break;
   }
-  flow.before_step(e);
+  flow.final_update(e);
   write_coupled_frame(out, e, flow);
   s.packing_changed = true;
   std::vector<std::string> cols{"time"};

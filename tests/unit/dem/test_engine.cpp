@@ -211,3 +211,33 @@ TEST_CASE("dem: bad parameters are input errors naming the key", "[dem]") {
   m.stiffness_ratio = -1;
   CHECK_THROWS_WITH(m.validate(), Catch::Contains("material.stiffness_ratio"));
 }
+
+TEST_CASE("dem: contact forces computed ahead give the same step; a change in between is refused",
+          "[dem]") {
+  // compute_contact_forces() before step() (the coupled cycle's two threads) is the same step to
+  // the last bit. The pass advances the tangential history, so it cannot be redone: changing
+  // what it depends on before the step, or a snapshot of that half-done step, is an error.
+  const DemEngine& packed = compressed_packing();
+  DemEngine plain = packed, ahead = packed;
+  for (int k = 0; k < 50; ++k) {
+    REQUIRE(plain.step().ok());
+    ahead.compute_contact_forces();
+    REQUIRE(ahead.step().ok());
+  }
+  CHECK(ahead.particles().position == plain.particles().position);
+  CHECK(ahead.particles().velocity == plain.particles().velocity);
+  CHECK(ahead.particles().angular_velocity == plain.particles().angular_velocity);
+  CHECK(ahead.walls().box.hi == plain.walls().box.hi);
+
+  ahead.compute_contact_forces();
+  CHECK_THROWS_AS(ahead.set_friction_angle(0.05), RunError);
+  CHECK_THROWS_AS(ahead.scale_radii(1.001), RunError);
+  CHECK_THROWS_AS(ahead.wall_params(), RunError);
+  CHECK_THROWS_AS(ahead.invalidate_neighbours(), RunError);
+  CHECK_THROWS_WITH(ahead.snapshot(), Catch::Contains("snapshot between compute_contact_forces() and step()"));
+  REQUIRE(ahead.step().ok());  // consumed: allowed again
+  REQUIRE(plain.step().ok());
+  CHECK(ahead.particles().position == plain.particles().position);
+  CHECK_NOTHROW(ahead.set_friction_angle(0.05));
+  CHECK_NOTHROW(ahead.snapshot());
+}

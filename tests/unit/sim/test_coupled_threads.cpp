@@ -42,7 +42,7 @@ Outcome load_step(const particles::Packing& packed, int threads) {
     flow.before_step(e);
     REQUIRE(e.step().ok());
   }
-  flow.before_step(e);  // the pressures of the final state
+  flow.final_update(e);  // the pressures of the final state, no step follows
   return {e.particles().position, e.particles().velocity, flow.solution().cell_pressure, e.n_contacts(),
           flow.times().solves};
 }
