@@ -85,8 +85,9 @@ int main(int argc, char** argv) {
     step_s.push_back(whole.seconds());
   }
   std::sort(step_s.begin(), step_s.end());
-  fmt::print(stderr, "step percentiles [ms]: p10 {:.4f} p50 {:.4f} p90 {:.4f}\n", step_s[step_s.size() / 10] * 1e3,
-             step_s[step_s.size() / 2] * 1e3, step_s[step_s.size() * 9 / 10] * 1e3);
+  if (!step_s.empty())
+    fmt::print(stderr, "step percentiles [ms]: p10 {:.4f} p50 {:.4f} p90 {:.4f}\n", step_s[step_s.size() / 10] * 1e3,
+               step_s[step_s.size() / 2] * 1e3, step_s[step_s.size() * 9 / 10] * 1e3);
   const sim::CouplingTimes& t = coupled.times();
   const double remesh_s = t.remesh - before.remesh;  // remeshes during the timed steps
   const double coupled_s = clock.seconds() - remesh_s;

@@ -55,7 +55,8 @@ FluidForceOperator build_force_operator(const PoreMesh& mesh, const PoreGeometry
 
 /// Forces of the pressure field `cell_pressure` [Pa]: `sphere_force` (resized to the number of
 /// spheres) [N] and the outward normal force on each wall [N]. Parallel over spheres, summed in a
-/// fixed order: independent of the thread count.
+/// fixed order: independent of the thread count. Inside a parallel region its two halves are
+/// tasks of that team, so call it from one thread of the team (a `single` or `master` block).
 void apply_force_operator(const FluidForceOperator& op, std::span<const Real> cell_pressure,
                           std::vector<Vec3>& sphere_force, std::array<Real, n_walls>& wall_force);
 

@@ -5,12 +5,12 @@
 #include "triangulation/triangulate.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
-#include <omp.h>
 #include <future>
 #include <limits>
 
