@@ -50,3 +50,9 @@ add_subdirectory(study)
 if(P2F_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# The lattice-Boltzmann reference model, when this build has Palabos.
+if(TARGET p2f_lbm)
+  file(GLOB _lbm_tests CONFIGURE_DEPENDS unit/lbm/*.cpp)
+  p2f_add_test_suite(lbm SOURCES ${_lbm_tests} DEPS p2f::lbm)
+endif()

@@ -6,3 +6,7 @@ target_link_libraries(pore2field PRIVATE p2f::core p2f::particles p2f::packing p
                       spdlog::spdlog)
 target_compile_definitions(pore2field PRIVATE P2F_YAML_CPP_VERSION="${yaml-cpp_VERSION}")
 p2f_apply_common(pore2field)
+if(TARGET p2f_lbm)
+  target_sources(pore2field PRIVATE cmd_perm_lbm.cpp)
+  target_link_libraries(pore2field PRIVATE p2f::lbm)
+endif()

@@ -6,6 +6,9 @@
 #include "core/units.hpp"
 #include "io/packing_file.hpp"
 #include "pfv/permeability.hpp"
+#ifdef P2F_HAVE_LBM
+#include "cmd_perm_lbm.hpp"
+#endif
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -148,6 +151,20 @@ int perm(const PermOptions& o, const Context& ctx) {
   pfv::PermeameterParams permeameter;
   permeameter.axes = parse_axes(o.axis);
   permeameter.pressure_drop = quantity_option("--dp", o.pressure_drop, units::pressure);
+  if (o.walls != "slip" && o.walls != "no-slip") throw input_error({}, "--walls", o.walls, "must be slip or no-slip");
+  if (o.model == "lbm") {
+#ifdef P2F_HAVE_LBM
+    return perm_lbm(o, flow, permeameter, ctx);
+#else
+    throw input_error({}, "--model", o.model,
+                      "this build has no lattice-Boltzmann model: install the Debian package libplb-dev "
+                      "(Palabos, AGPL-3.0) and rebuild (bash scripts/build)");
+#endif
+  }
+  if (o.model != "pfv") throw input_error({}, "--model", o.model, "must be pfv or lbm");
+  if (o.walls != "slip")
+    throw input_error({}, "--walls", o.walls,
+                      "the PFV permeameter has slip lateral walls only so far; no-slip walls exist in --model lbm");
   linalg::SolverParams solver;
   solver.kind = parse_solver(o.solver);
   solver.relative_tolerance = o.tolerance;

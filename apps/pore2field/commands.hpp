@@ -39,6 +39,11 @@ struct PermOptions {
                                        ///< 3e-10; 1e-14 is below what CG reaches in double).
   std::string output;                  ///< Results file (.h5) with pressures and fluxes.
   bool json = false;
+  std::string model = "pfv";           ///< pfv (pore-scale finite volumes) or lbm (lattice Boltzmann).
+  std::string walls = "slip";          ///< Lateral walls: slip or no-slip.
+  double resolution = 8;               ///< lbm: lattice nodes per smallest sphere diameter.
+  double lbm_tolerance = 1e-6;         ///< lbm: relative change of the flux per check at convergence.
+  double lbm_tau = 3.0;                ///< lbm: relaxation time (K does not depend on it; 3 converges fastest).
 };
 int perm(const PermOptions& o, const Context& ctx);
 

@@ -49,6 +49,16 @@ int main(int argc, char** argv) {
   pm->add_option("--tolerance", perm_o.tolerance, "Relative residual of the AMG-CG solver")->capture_default_str();
   pm->add_option("-o,--output", perm_o.output, "Write pressures and throat fluxes (.h5 + .xdmf)");
   pm->add_flag("--json", perm_o.json, "Print the numbers as JSON");
+  pm->add_option("--model", perm_o.model, "pfv (pore-scale finite volumes) or lbm (lattice-Boltzmann reference)")
+      ->capture_default_str();
+  pm->add_option("--walls", perm_o.walls, "Lateral walls: slip or no-slip")->capture_default_str();
+  pm->add_option("--resolution", perm_o.resolution, "lbm: lattice nodes per smallest sphere diameter")
+      ->capture_default_str();
+  pm->add_option("--lbm-tolerance", perm_o.lbm_tolerance,
+                 "lbm: relative change of the flux per check at which the lattice has converged")
+      ->capture_default_str();
+  pm->add_option("--lbm-tau", perm_o.lbm_tau, "lbm: relaxation time (K does not depend on it)")
+      ->capture_default_str();
 
   ValidateOptions val_o;
   auto* val = app.add_subcommand("validate", "Check a YAML file without running it");

@@ -8,6 +8,7 @@ p2f_add_module(io
     packing_file.cpp
     packing_text.cpp
     results_file.cpp
+    lattice_file.cpp
     detail/file_format.cpp
     detail/hdf5_data.cpp
     detail/hdf5_handles.cpp

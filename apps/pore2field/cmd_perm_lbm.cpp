@@ -1,0 +1,143 @@
+#include "cmd_perm_lbm.hpp"
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+#include "io/lattice_file.hpp"
+#include "io/packing_file.hpp"
+#include "lbm/permeability.hpp"
+
+#include <fmt/format.h>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+namespace p2f::app {
+
+namespace {
+
+constexpr const char* axis_name[3] = {"x", "y", "z"};
+
+std::string text_report(const PermOptions& o, const lbm::LbmPermeabilityReport& r, double read_s) {
+  const auto& m = r.measures;
+  std::string out = fmt::format("pore2field perm {} (lattice Boltzmann)\n", o.packing);
+  auto row = [&out](const std::string& k, const std::string& v) { out += fmt::format("  {:<26} {}\n", k, v); };
+  row("spheres", fmt::format("{}", m.n_spheres));
+  row("lattice", fmt::format("{} x {} x {} nodes, h = {:.6g} m ({:g} per smallest diameter)", r.grid.n[0],
+                             r.grid.n[1], r.grid.n[2], r.grid.h, o.resolution));
+  row("walls", o.walls);
+  row("porosity", fmt::format("{:.6f} (lattice {:.6f})", m.porosity, r.lattice_porosity));
+  row("D* = V_void / S_wetted", fmt::format("{:.6g} m", m.d_star));
+  for (const auto& a : r.axes) {
+    out += fmt::format("axis {}:\n", axis_name[a.axis]);
+    row("K", fmt::format("{:.6e} m^2", a.K));
+    row("K*", fmt::format("{:.6g}", a.K_star));
+    row("hydraulic conductivity", fmt::format("{:.6e} m/s", a.hydraulic_conductivity));
+    row("Q_in / Q_out", fmt::format("{:.6e} / {:.6e} m^3/s", a.inflow, a.outflow));
+    row("flux balance", fmt::format("{:.2e}", a.solve.flux_balance));
+    row("iterations", fmt::format("{} ({}; last relative change {:.2e}, checked every {})", a.solve.iterations,
+                                  a.solve.converged ? "converged" : "NOT converged", a.solve.relative_change,
+                                  a.solve.check_interval));
+    row("lattice speed", fmt::format("{:.1f} M node updates/s on {} process{}", a.solve.mlups, a.solve.ranks,
+                                     a.solve.ranks > 1 ? "es" : ""));
+  }
+  out += "estimates:                    K [m^2]        K*        LBM/estimate\n";
+  const double K0 = r.axes.front().K;
+  for (const auto& e : r.estimates)
+    out += fmt::format("  {:<26} {:.6e}   {:.6g}   {:.4g}\n", e.name, e.K, e.K_star, e.K > 0 ? K0 / e.K : 0.0);
+  std::string times = fmt::format("read {:.3f} s", read_s);
+  for (const auto& [name, s] : r.times.phases()) times += fmt::format(", {} {:.3f} s", name, s);
+  row("times", times);
+  row("peak memory", fmt::format("{:.1f} MB (this process)", static_cast<double>(peak_memory_bytes()) / 1e6));
+  return out;
+}
+
+nlohmann::json json_report(const PermOptions& o, const lbm::LbmPermeabilityReport& r, double read_s) {
+  const auto& m = r.measures;
+  nlohmann::json j;
+  j["file"] = o.packing;
+  j["model"] = "lbm";
+  j["n_spheres"] = m.n_spheres;
+  j["lattice"] = {{"nodes", r.grid.n}, {"spacing", r.grid.h}, {"resolution", o.resolution},
+                  {"porosity", r.lattice_porosity}, {"tau", o.lbm_tau}};
+  j["walls"] = o.walls;
+  j["porosity"] = m.porosity;
+  j["d_star"] = m.d_star;
+  j["d10"] = m.d10;
+  j["sauter_diameter"] = m.sauter_diameter;
+  for (const auto& a : r.axes) {
+    nlohmann::json x;
+    x["axis"] = axis_name[a.axis];
+    x["K"] = a.K;
+    x["K_star"] = a.K_star;
+    x["hydraulic_conductivity"] = a.hydraulic_conductivity;
+    x["Q_in"] = a.inflow;
+    x["Q_out"] = a.outflow;
+    x["mass_balance"] = a.solve.flux_balance;
+    x["iterations"] = a.solve.iterations;
+    x["converged"] = a.solve.converged;
+    x["relative_change"] = a.solve.relative_change;
+    x["check_interval"] = a.solve.check_interval;
+    x["ranks"] = a.solve.ranks;
+    x["mlups"] = a.solve.mlups;
+    x["seconds"] = a.solve.seconds;
+    j["axes"].push_back(x);
+  }
+  for (const auto& e : r.estimates) j["estimates"][e.name] = {{"K", e.K}, {"K_star", e.K_star}};
+  j["times"]["read"] = read_s;
+  for (const auto& [name, s] : r.times.phases()) j["times"][name] = s;
+  j["peak_memory_bytes"] = peak_memory_bytes();
+  return j;
+}
+
+void write_fields(const std::string& path, const PermOptions& o, const lbm::LbmPermeabilityReport& r) {
+  io::LatticeFields f;
+  f.n = r.grid.n;
+  f.h = r.grid.h;
+  f.origin = r.grid.origin;
+  f.solid.assign(r.grid.solid.begin(), r.grid.solid.end());
+  for (const auto& a : r.axes) {
+    f.fields.push_back({fmt::format("velocity_{}", axis_name[a.axis]), "m/s", 3, a.velocity});
+    f.fields.push_back({fmt::format("pressure_{}", axis_name[a.axis]), "Pa", 1, a.pressure});
+  }
+  f.configuration = fmt::format(
+      "perm:\n  packing: \"{}\"\n  model: lbm\n  axis: {}\n  walls: {}\n  resolution: {:.17g}\n  viscosity: \"{}\"\n"
+      "  pressure_drop: \"{}\"\n  lbm_tolerance: {:.17g}\n  lbm_tau: {:.17g}\n",
+      o.packing, o.axis, o.walls, o.resolution, o.viscosity, o.pressure_drop, o.lbm_tolerance, o.lbm_tau);
+  io::write_lattice_fields(path, f);
+}
+
+}  // namespace
+
+int perm_lbm(const PermOptions& o, const pfv::FlowParams& flow, const pfv::PermeameterParams& permeameter,
+             const Context& ctx) {
+  lbm::start_parallel_runtime();
+  const bool main_rank = lbm::world_rank() == 0;
+  if (!main_rank) spdlog::set_level(spdlog::level::warn);
+  if (!(o.lbm_tolerance > 0 && o.lbm_tolerance < 1))
+    throw input_error({}, "--lbm-tolerance", fmt::format("{}", o.lbm_tolerance), "must be in (0, 1)");
+  if (!(o.lbm_tau > 0.5)) throw input_error({}, "--lbm-tau", fmt::format("{}", o.lbm_tau), "must exceed 1/2");
+  lbm::LbmOptions opt;
+  opt.resolution = o.resolution;
+  opt.walls = o.walls == "no-slip" ? lbm::Walls::no_slip : lbm::Walls::slip;
+  opt.tau = o.lbm_tau;
+  opt.tolerance = o.lbm_tolerance;
+  opt.keep_fields = !o.output.empty();
+  Stopwatch clock;
+  const particles::Packing packing = io::read_packing_any(o.packing);
+  const double read_s = clock.seconds();
+  Progress progress("perm lbm", 1 + static_cast<std::int64_t>(permeameter.axes.size()), "phases",
+                    (o.json || !main_rank) ? ProgressStyle::none : ctx.verbosity.progress_style());
+  const lbm::LbmPermeabilityReport r = lbm::measure_permeability_lbm(packing, flow, permeameter, opt, &progress);
+  progress.finish();
+  for (const auto& a : r.axes)
+    if (!a.solve.converged)
+      spdlog::warn("perm lbm: axis {}: not converged after {} iterations (relative change {:.2e}, flux balance "
+                   "{:.2e})", axis_name[a.axis], a.solve.iterations, a.solve.relative_change, a.solve.flux_balance);
+  if (!main_rank) return 0;
+  if (!o.output.empty()) write_fields(o.output, o, r);
+  if (o.json) fmt::print("{}\n", json_report(o, r, read_s).dump(2));
+  else fmt::print("{}", text_report(o, r, read_s));
+  return r.axes.empty() || std::all_of(r.axes.begin(), r.axes.end(), [](const auto& a) { return a.solve.converged; }) ? 0 : 1;
+}
+
+}  // namespace p2f::app

@@ -1,0 +1,56 @@
+/// Simple cubic arrays by the lattice-Boltzmann model against Zick & Homsy (1982): K / a^2 at
+/// each solid fraction and lattice size, the sphere centre at several sub-node offsets (the
+/// staircase of a single sphere depends on where it falls; their mean converges smoothly).
+///   bench_lbm_sc [--sizes 16,24,32,48] [--offsets 4] [--tau 3] > sc.csv
+#include "lbm_cases.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace p2f;
+using namespace p2f::lbm;
+
+int main(int argc, char** argv) {
+  std::vector<long> sizes{16, 24, 32, 48};
+  int offsets = 4;
+  double tau = 3.0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--sizes")) {
+      sizes.clear();
+      std::stringstream ss(argv[i + 1]);
+      for (std::string t; std::getline(ss, t, ',');) sizes.push_back(std::stol(t));
+    } else if (!std::strcmp(argv[i], "--offsets")) offsets = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--tau")) tau = std::atof(argv[i + 1]);
+  }
+  start_parallel_runtime();
+  if (world_rank() == 0)
+    std::printf("c,n,offset,R,porosity_exact,porosity_lattice,K_over_a2,zick_homsy,ratio,iterations,seconds,ranks\n");
+  for (const auto& zh : test::zick_homsy_sc)
+    for (long n : sizes)
+      for (int o = 0; o < offsets; ++o) {
+        // Offsets along the diagonal: 0, 1/(2 offsets), ... of a node spacing.
+        const double shift = offsets > 1 ? 0.5 * o / offsets / static_cast<double>(n) : 0.0;
+        auto cell = test::sc_cell(zh.c);
+        cell.spheres.position[0] += Vec3::Constant(shift);
+        const double d = 2 * cell.spheres.radius[0];
+        VoxelGrid g = make_grid(cell, d * static_cast<double>(n), 1L << 31);
+        voxelise(cell, {true, true, true}, g);
+        StokesParams p;
+        p.faces = {Face::periodic, Face::periodic, Face::periodic};
+        p.tau = tau;
+        p.tolerance = 1e-9;
+        const StokesResult r = solve_stokes(g, p);
+        const double a = cell.spheres.radius[0];
+        const double K = r.K * g.h * g.h / (a * a);
+        if (world_rank() == 0)
+          std::printf("%g,%ld,%g,%g,%.6f,%.6f,%.8g,%.8g,%.6f,%lld,%.3f,%d\n", zh.c, n, shift * n, d * n, 1 - zh.c,
+                      g.porosity(), K, zh.K_over_a2(), K / zh.K_over_a2(), static_cast<long long>(r.iterations),
+                      r.seconds, r.ranks);
+        std::fflush(stdout);
+      }
+  return 0;
+}
