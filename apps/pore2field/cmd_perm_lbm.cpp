@@ -34,6 +34,7 @@ std::string text_report(const PermOptions& o, const lbm::LbmPermeabilityReport& 
     row("hydraulic conductivity", fmt::format("{:.6e} m/s", a.hydraulic_conductivity));
     row("Q_in / Q_out", fmt::format("{:.6e} / {:.6e} m^3/s", a.inflow, a.outflow));
     row("flux balance", fmt::format("{:.2e}", a.solve.flux_balance));
+    if (a.dead_nodes > 0) row("closed pockets", fmt::format("{} fluid nodes (no flux; solid for this axis)", a.dead_nodes));
     row("iterations", fmt::format("{} ({}; last relative change {:.2e}, checked every {})", a.solve.iterations,
                                   a.solve.converged ? "converged" : "NOT converged", a.solve.relative_change,
                                   a.solve.check_interval));
@@ -73,6 +74,7 @@ nlohmann::json json_report(const PermOptions& o, const lbm::LbmPermeabilityRepor
     x["Q_in"] = a.inflow;
     x["Q_out"] = a.outflow;
     x["mass_balance"] = a.solve.flux_balance;
+    x["closed_pocket_nodes"] = a.dead_nodes;
     x["iterations"] = a.solve.iterations;
     x["converged"] = a.solve.converged;
     x["relative_change"] = a.solve.relative_change;

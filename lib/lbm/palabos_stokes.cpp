@@ -328,6 +328,21 @@ plb::Box3D layer(const Layout& L, int axis, plb::plint index) {
   return b;
 }
 
+/// The nodes MirrorFaces fills next to a mirror face: the interior layer, and along a no-slip
+/// axis its bounce-back ghost nodes too (a wall node next to the face receives from the ghost
+/// layer what the mirror image would send it, as a fluid node does).
+plb::Box3D mirror_layer(const Layout& L, int axis, plb::plint index) {
+  plb::Box3D b = layer(L, axis, index);
+  plb::plint* lo[3] = {&b.x0, &b.y0, &b.z0};
+  plb::plint* hi[3] = {&b.x1, &b.y1, &b.z1};
+  for (int a = 0; a < 3; ++a)
+    if (a != axis && L.faces[a] == Face::no_slip) {
+      *lo[a] = 0;
+      *hi[a] = L.lattice_size(a) - 1;
+    }
+  return b;
+}
+
 }  // namespace
 
 void start_parallel_runtime() {
@@ -422,8 +437,8 @@ StokesResult solve_stokes(const VoxelGrid& grid, const StokesParams& p) {
   plb::applyProcessingFunctional(new StartAtRest, lattice.getBoundingBox(), lattice);
   for (int a = 0; a < 3; ++a) {
     if (!L.ghost[a] || (p.faces[a] != Face::slip && p.faces[a] != Face::flow)) continue;
-    plb::integrateProcessingFunctional(new MirrorFaces(L), layer(L, a, L.first(a)), lattice);
-    if (L.n[a] > 1) plb::integrateProcessingFunctional(new MirrorFaces(L), layer(L, a, L.last(a)), lattice);
+    plb::integrateProcessingFunctional(new MirrorFaces(L), mirror_layer(L, a, L.first(a)), lattice);
+    if (L.n[a] > 1) plb::integrateProcessingFunctional(new MirrorFaces(L), mirror_layer(L, a, L.last(a)), lattice);
   }
   lattice.initialize();
 

@@ -43,7 +43,10 @@ LbmPermeabilityReport measure_permeability_lbm(const particles::Packing& packing
     };
     LbmAxis x;
     x.axis = axis;
-    x.solve = solve_stokes(r.grid, p);
+    // Closed pockets carry no flux: solid for this axis (the reported lattice porosity keeps them).
+    VoxelGrid grid = r.grid;
+    x.dead_nodes = fill_dead_pockets(grid, axis, {o.periodic, o.periodic, o.periodic});
+    x.solve = solve_stokes(grid, p);
     const Real h = r.grid.h;
     x.K = x.solve.K * h * h;
     x.K_star = r.measures.d_star > 0 ? x.K / (r.measures.d_star * r.measures.d_star) : 0;

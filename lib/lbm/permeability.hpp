@@ -37,6 +37,7 @@ struct LbmAxis {
   Real inflow = 0;                  ///< Q through the first layer of nodes [m^3/s] (> 0).
   Real outflow = 0;                 ///< ... and through the last, negative as in PFV [m^3/s].
   StokesResult solve;               ///< Lattice-unit results, iterations, convergence.
+  std::int64_t dead_nodes = 0;      ///< Fluid nodes of closed pockets (no path between the faces), made solid.
   std::vector<Real> pressure;       ///< With keep_fields: p = dp (1 - s / L) + p' [Pa] per node.
   std::vector<Real> velocity;       ///< With keep_fields: [m/s], 3 per node.
 };
