@@ -229,6 +229,58 @@ YAML
     contains "--axis"
     run_p2f 2 perm s.txt --solver lu
     contains "--solver" ;;
+  perm_lbm_json_and_fields)
+    # One sphere in a unit box: the sc unit cell between slip walls (docs/lbm.md).
+    printf '# box 0 0 0 1 1 1\n0.5 0.5 0.5 0.3\n' > sc.txt
+    run_p2f 0 perm sc.txt --model lbm --resolution 6 --json -o lbm.h5
+    /usr/bin/python3 -c "import json,sys; d=json.loads(sys.argv[1]); a=d['axes'][0]; assert d['model']=='lbm' and a['K']>0 and a['converged'] and a['mass_balance']<1e-4 and d['lattice']['nodes']==[10,10,10], d" "$out" \
+      || fail "perm --model lbm --json output is not the expected JSON: $out"
+    [ -s lbm.h5 ] && [ -s lbm.xdmf ] || fail "perm --model lbm -o did not write lbm.h5 and lbm.xdmf"
+    /usr/bin/python3 -c "
+import h5py, numpy as np
+f = h5py.File('lbm.h5', 'r')
+v = f['velocity_z'][...]; p = f['pressure_z'][...]; s = f['solid'][...]
+assert v.shape == (10, 10, 10, 3) and p.shape == (10, 10, 10), (v.shape, p.shape)
+assert np.all(v[s == 1] == 0) and v[..., 2][s == 0].mean() > 0
+assert abs(p[0][s[0] == 0].mean() - 1.0) < 0.1 and abs(p[-1][s[-1] == 0].mean()) < 0.1, (p[0].mean(), p[-1].mean())
+" || fail "lbm.h5 does not hold the expected fields"
+    grep -q 3DCoRectMesh lbm.xdmf || fail "lbm.xdmf is not a regular-grid XDMF" ;;
+  perm_lbm_walls)
+    printf '# box 0 0 0 1 1 1\n0.5 0.5 0.5 0.3\n' > sc.txt
+    run_p2f 0 perm sc.txt --model lbm --resolution 6 --json
+    slip=$(/usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['axes'][0]['K'])" "$out")
+    run_p2f 0 perm sc.txt --model lbm --resolution 6 --walls no-slip --json
+    noslip=$(/usr/bin/python3 -c "import json,sys; print(json.loads(sys.argv[1])['axes'][0]['K'])" "$out")
+    /usr/bin/python3 -c "import sys; assert float(sys.argv[2]) < 0.8 * float(sys.argv[1]), sys.argv" "$slip" "$noslip" \
+      || fail "no-slip walls did not lower K: slip $slip, no-slip $noslip"
+    run_p2f 2 perm sc.txt --model lbm --walls sticky
+    contains "--walls"; contains "sticky"
+    run_p2f 2 perm sc.txt --walls no-slip
+    contains "no-slip walls exist in --model lbm"
+    run_p2f 2 perm sc.txt --model lbm --resolution 1
+    contains "--resolution"
+    run_p2f 2 perm sc.txt --model lb
+    contains "must be pfv or lbm" ;;
+  perm_lbm_mpi_same_K)
+    # The lattice split over 2 MPI processes gives the same K (summation order only).
+    command -v mpirun > /dev/null || fail "mpirun is missing (Debian package openmpi-bin)"
+    printf '# box 0 0 0 1 1 2\n0.5 0.5 0.5 0.3\n0.5 0.5 1.5 0.35\n' > two.txt
+    run_p2f 0 perm two.txt --model lbm --resolution 10 --lbm-tolerance 1e-9 --json
+    one="$out"
+    out=$(OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 "$bin" perm two.txt \
+          --model lbm --resolution 10 --lbm-tolerance 1e-9 --json 2>&1) || fail "mpirun -np 2 failed: $out"
+    json2=$(sed -n '/^{/,/^}/p' <<<"$out")
+    /usr/bin/python3 -c "
+import json, sys
+a = json.loads(sys.argv[1]); b = json.loads(sys.argv[2])
+ka, kb = a['axes'][0]['K'], b['axes'][0]['K']
+assert b['axes'][0]['ranks'] == 2, b
+assert abs(ka - kb) <= 1e-9 * abs(ka), (ka, kb)
+" "$one" "$json2" || fail "K with 2 MPI processes differs from 1: $one / $out" ;;
+  perm_lbm_names_missing_palabos)
+    printf '# box 0 0 0 1 1 1\n0.5 0.5 0.5 0.3\n' > sc.txt
+    run_p2f 2 perm sc.txt --model lbm
+    contains "libplb-dev" ;;
   perm_rejects_malformed_text)
     printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n3 3 x 0.5\n' > s.txt
     run_p2f 2 perm s.txt
