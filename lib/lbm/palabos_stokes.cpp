@@ -457,18 +457,31 @@ StokesResult solve_stokes(const VoxelGrid& grid, const StokesParams& p) {
   const double layer_nodes = static_cast<double>(n_nodes) / static_cast<double>(grid.n[p.axis]);
   T previous = 0;
   std::int64_t steady_checks = 0;
+  // Nodes whose links along the force all end on walls (one-node gaps across the flow, beside
+  // a mirror face too) exchange that momentum with the walls only; with full-way bounce-back
+  // (two steps out and back) they keep undamped oscillations of period 2 and 4 about their
+  // steady value. The fluxes are therefore means over the last `window` steps of each check,
+  // which such an orbit leaves exactly at its centre, the steady state.
+  constexpr std::int64_t window = 4;
   while (r.iterations < p.max_iterations) {
-    for (std::int64_t s = 0; s < r.check_interval; ++s) lattice.collideAndStream();
-    r.iterations += r.check_interval;
-    const T U = mean_momentum(L.interior(), static_cast<double>(n_nodes));
+    const std::int64_t interval = std::max(r.check_interval, window);
+    for (std::int64_t s = 0; s < interval - window; ++s) lattice.collideAndStream();
+    T U = 0, in = 0, out = 0;
+    for (std::int64_t s = 0; s < window; ++s) {
+      lattice.collideAndStream();
+      U += mean_momentum(L.interior(), static_cast<double>(n_nodes)) / window;
+      in += mean_momentum(layer(L, p.axis, L.first(p.axis)), layer_nodes) / window;
+      out += mean_momentum(layer(L, p.axis, L.last(p.axis)), layer_nodes) / window;
+    }
+    r.iterations += interval;
     if (!std::isfinite(U) || std::abs(U) > 0.5)
       throw RunError(fmt::format("lbm: the flow diverged at iteration {} (mean velocity {:.3e} lattice units)",
                                  r.iterations, U));
     r.relative_change = U != 0 ? std::abs(U - previous) / std::abs(U) : 1.0;
     previous = U;
     r.superficial_velocity = U;
-    r.flux_in = mean_momentum(layer(L, p.axis, L.first(p.axis)), layer_nodes);
-    r.flux_out = mean_momentum(layer(L, p.axis, L.last(p.axis)), layer_nodes);
+    r.flux_in = in;
+    r.flux_out = out;
     r.flux_balance = U != 0 ? std::abs(r.flux_in - r.flux_out) / std::abs(U) : 1.0;
     if (p.on_check && world_rank() == 0) p.on_check(r.iterations, U, r.relative_change, r.flux_balance);
     // Two checks in a row below the tolerances: one quiet interval can be a turning point.

@@ -21,7 +21,7 @@ struct LbmOptions {
   Real resolution = 8;          ///< Lattice nodes per smallest sphere diameter.
   Walls walls = Walls::slip;
   bool periodic = false;        ///< All faces periodic (a periodic cell); walls then unused.
-  Real tau = 1.0;               ///< Lattice relaxation time (K does not depend on it).
+  Real tau = 0.8;               ///< Lattice relaxation time (K does not depend on it).
   Real tolerance = 1e-6;        ///< Relative change of the flux per check at convergence.
   Real balance_tolerance = 1e-4;///< Inlet/outlet flux balance at convergence.
   std::int64_t max_iterations = 2000000;
