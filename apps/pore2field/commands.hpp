@@ -43,7 +43,8 @@ struct PermOptions {
   std::string walls = "slip";          ///< Lateral walls: slip or no-slip.
   double resolution = 8;               ///< lbm: lattice nodes per smallest sphere diameter.
   double lbm_tolerance = 1e-6;         ///< lbm: relative change of the flux per check at convergence.
-  double lbm_tau = 3.0;                ///< lbm: relaxation time (K does not depend on it; 3 converges fastest).
+  double lbm_tau = 0.8;                ///< lbm: relaxation time (K does not depend on it; 0.8 lets a dense
+                                       ///< packing's pressure field settle ~5x sooner than 3; docs/lbm.md).
 };
 int perm(const PermOptions& o, const Context& ctx);
 
