@@ -101,9 +101,10 @@ TEST_CASE("lbm: no-slip lateral walls lower K below slip walls", "[lbm]") {
 }
 
 TEST_CASE("lbm: simple cubic arrays against Zick & Homsy", "[lbm][slow]") {
-  // 32 nodes per cell edge, the mean over 2 sub-node positions of the sphere (a single
-  // sphere's staircase depends on where it falls). The tolerance: the first-order bias of
-  // bounce-back at this resolution, measured at -0.4 to -3.1 % (docs/lbm.md, sc table); 4 %.
+  // 48 nodes per cell edge, the mean over 2 sub-node positions of the sphere (a single
+  // sphere's staircase depends on where it falls). The tolerance: the first-order bias of the
+  // bounce-back staircase at this resolution, measured at -1.4 to -2.7 % over the seven solid
+  // fractions (mean of 4 positions; docs/lbm.md); 3 %.
   for (double c : {0.125, 0.5236}) {
     double zh = 0;
     for (const auto& z : test::zick_homsy_sc)
@@ -111,8 +112,8 @@ TEST_CASE("lbm: simple cubic arrays against Zick & Homsy", "[lbm][slow]") {
     double sum = 0;
     for (int o = 0; o < 2; ++o) {
       auto cell = test::sc_cell(c);
-      cell.spheres.position[0] += Vec3::Constant(0.25 * o / 32.0);
-      VoxelGrid g = make_grid(cell, 2 * cell.spheres.radius[0] * 32, 1 << 30);
+      cell.spheres.position[0] += Vec3::Constant(0.25 * o / 48.0);
+      VoxelGrid g = make_grid(cell, 2 * cell.spheres.radius[0] * 48, 1 << 30);
       voxelise(cell, {true, true, true}, g);
       StokesParams p;
       p.faces = {Face::periodic, Face::periodic, Face::periodic};
@@ -124,7 +125,7 @@ TEST_CASE("lbm: simple cubic arrays against Zick & Homsy", "[lbm][slow]") {
       sum += r.K * g.h * g.h / (a * a);
     }
     INFO("c " << c << " LBM K/a^2 " << sum / 2 << " Zick & Homsy " << zh);
-    CHECK(sum / 2 == Approx(zh).epsilon(0.04));
+    CHECK(sum / 2 == Approx(zh).epsilon(0.03));
   }
 }
 
