@@ -131,8 +131,9 @@ TEST_CASE("lbm: simple cubic arrays against Zick & Homsy", "[lbm][slow]") {
 
 TEST_CASE("lbm: a one-node gap across the flow does not keep the flux from converging", "[lbm]") {
   // A fluid node between two solid layers normal to the force exchanges that momentum with
-  // the walls only; started from rest it stays at rest (a start from f = t leaves j
-  // oscillating by the force for ever, and the stopping rule would never be met).
+  // the walls only, and keeps an undamped orbit about its steady value (a start from f = t
+  // leaves j oscillating by the force for ever); without the 4-step means and the start at
+  // rest the stopping rule would never be met.
   VoxelGrid g = empty_grid(4, 4, 8);
   for (std::int64_t i = 0; i < 4; ++i)
     for (std::int64_t j = 0; j < 4; ++j) {
@@ -142,13 +143,15 @@ TEST_CASE("lbm: a one-node gap across the flow does not keep the flux from conve
   g.solid[static_cast<std::size_t>(g.index(1, 1, 3))] = 0;  // a hole through both layers ...
   g.solid[static_cast<std::size_t>(g.index(1, 2, 5))] = 0;  // ... offset: flow crosses the gap sideways
   StokesParams p;
-  // Periodic sides: with slip sides this artificial geometry keeps an undamped oscillation of
-  // the gap's nodes next to the mirror faces (docs/lbm.md, open questions).
-  p.faces = {Face::periodic, Face::periodic, Face::flow};
+  // Slip sides: the gap's nodes beside the mirror faces orbit with period 4 about their steady
+  // value; the fluxes are 4-step means (stokes_solver.hpp), so the stopping rule is still met.
   p.tolerance = 1e-9;
-  const StokesResult r = solve_stokes(g, p);
-  CHECK(r.converged);
-  CHECK(r.K > 0);
+  for (Face side : {Face::periodic, Face::slip}) {
+    p.faces = {side, side, Face::flow};
+    const StokesResult r = solve_stokes(g, p);
+    CHECK(r.converged);
+    CHECK(r.K > 0);
+  }
 }
 
 TEST_CASE("lbm: closed pockets are found and filled", "[lbm]") {
