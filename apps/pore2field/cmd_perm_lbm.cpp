@@ -22,8 +22,9 @@ std::string text_report(const PermOptions& o, const lbm::LbmPermeabilityReport& 
   std::string out = fmt::format("pore2field perm {} (lattice Boltzmann)\n", o.packing);
   auto row = [&out](const std::string& k, const std::string& v) { out += fmt::format("  {:<26} {}\n", k, v); };
   row("spheres", fmt::format("{}", m.n_spheres));
-  row("lattice", fmt::format("{} x {} x {} nodes, h = {:.6g} m ({:g} per smallest diameter)", r.grid.n[0],
-                             r.grid.n[1], r.grid.n[2], r.grid.h, o.resolution));
+  row("lattice", fmt::format("{} x {} x {} nodes, h = {:.6g} m ({:.4g} per smallest diameter; edges within {:.1e} "
+                             "of the box)", r.grid.n[0], r.grid.n[1], r.grid.n[2], r.grid.h,
+                             r.resolution, r.box_mismatch));
   row("walls", o.walls);
   row("porosity", fmt::format("{:.6f} (lattice {:.6f})", m.porosity, r.lattice_porosity));
   row("D* = V_void / S_wetted", fmt::format("{:.6g} m", m.d_star));
@@ -58,7 +59,8 @@ nlohmann::json json_report(const PermOptions& o, const lbm::LbmPermeabilityRepor
   j["file"] = o.packing;
   j["model"] = "lbm";
   j["n_spheres"] = m.n_spheres;
-  j["lattice"] = {{"nodes", r.grid.n}, {"spacing", r.grid.h}, {"resolution", o.resolution},
+  j["lattice"] = {{"nodes", r.grid.n}, {"spacing", r.grid.h}, {"resolution", r.resolution}, {"requested_resolution", o.resolution},
+                  {"box_mismatch", r.box_mismatch},
                   {"porosity", r.lattice_porosity}, {"tau", o.lbm_tau}};
   j["walls"] = o.walls;
   j["porosity"] = m.porosity;

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <algorithm>
 #include <cmath>
 
 namespace p2f::lbm {
@@ -19,6 +20,8 @@ LbmPermeabilityReport measure_permeability_lbm(const particles::Packing& packing
   r.grid = make_grid(packing, o.resolution, o.max_nodes);
   voxelise(packing, {o.periodic, o.periodic, o.periodic}, r.grid);
   r.lattice_porosity = r.grid.porosity();
+  r.resolution = 2 * *std::min_element(packing.spheres.radius.begin(), packing.spheres.radius.end()) / r.grid.h;
+  r.box_mismatch = r.grid.box_mismatch(packing.box);
   r.times.add("voxelise", clock.seconds());
   std::int64_t done = 1;
   if (progress) progress->update(done);

@@ -47,6 +47,8 @@ struct LbmPermeabilityReport {
   std::vector<pfv::Estimate> estimates;
   VoxelGrid grid;                   ///< The lattice and its solid nodes.
   Real lattice_porosity = 0;        ///< Fluid nodes over all nodes.
+  Real resolution = 0;              ///< Nodes per smallest diameter, d_min / h (h fitted to the box).
+  Real box_mismatch = 0;            ///< Largest |n h - L| / L over the three edges.
   std::vector<LbmAxis> axes;
   PhaseTimes times;                 ///< voxelise, lattice (per axis summed) [s].
 };

@@ -14,6 +14,13 @@ Real VoxelGrid::porosity() const {
   return 1.0 - static_cast<Real>(n_solid) / static_cast<Real>(solid.size());
 }
 
+Real VoxelGrid::box_mismatch(const Box& box) const {
+  Real m = 0;
+  const Vec3 L = box.size();
+  for (int a = 0; a < 3; ++a) m = std::max(m, std::abs(static_cast<Real>(n[a]) * h - L[a]) / L[a]);
+  return m;
+}
+
 Vec3 VoxelGrid::extent() const {
   return Vec3(static_cast<Real>(n[0]) * h, static_cast<Real>(n[1]) * h, static_cast<Real>(n[2]) * h);
 }
@@ -27,12 +34,22 @@ VoxelGrid make_grid(const particles::Packing& packing, Real resolution, std::int
   const Real d_min = 2 * *std::min_element(radius.begin(), radius.end());
   if (!(d_min > 0)) throw input_error({}, "packing", fmt::format("{}", d_min), "smallest sphere diameter must be > 0");
   VoxelGrid g;
-  g.h = d_min / resolution;
+  const Real h0 = d_min / resolution;
   const Vec3 L = packing.box.size();
   const Vec3 centre = 0.5 * (packing.box.lo + packing.box.hi);
+  // The lattice must cover the box exactly: a lattice face h/2 inside or outside a wall removes or
+  // adds a layer of the wall's high-porosity fluid, which moves K by several per cent (a slip
+  // wall's fluid layer is an open channel). So h is adjusted from d_min / R to fit n h to every
+  // edge as closely as one h can: exactly on a cube, within the rounding of n on a long box.
+  double lo_ratio = 1e300, hi_ratio = 0;
+  for (int a = 0; a < 3; ++a) {
+    g.n[a] = std::max<std::int64_t>(1, std::llround(L[a] / h0));
+    lo_ratio = std::min(lo_ratio, static_cast<double>(g.n[a]) / L[a]);
+    hi_ratio = std::max(hi_ratio, static_cast<double>(g.n[a]) / L[a]);
+  }
+  g.h = 2.0 / (lo_ratio + hi_ratio);
   double total = 1;
   for (int a = 0; a < 3; ++a) {
-    g.n[a] = std::max<std::int64_t>(1, std::llround(L[a] / g.h));
     total *= static_cast<double>(g.n[a]);
     g.origin[a] = centre[a] - 0.5 * static_cast<Real>(g.n[a]) * g.h;
   }

@@ -25,11 +25,14 @@ struct VoxelGrid {
   Real porosity() const;
   /// Edge lengths of the lattice, n h [m].
   Vec3 extent() const;
+  /// Largest relative difference between a lattice edge n h and the box edge [-].
+  Real box_mismatch(const Box& box) const;
 };
 
-/// The node spacing h for `resolution` nodes per smallest sphere diameter, and the lattice
-/// over `box`: n = round(L / h) nodes per axis (at least 1), centred on the box (so each face
-/// of the lattice is within h/2 of the box face). InputError when resolution < 2 or when the
+/// The lattice over the packing's box for about `resolution` nodes per smallest sphere
+/// diameter: n = round(L / h0) nodes per axis (at least 1) with h0 = d_min / resolution, then
+/// one h that fits n h to the three edges as closely as possible (exactly on a cubic box; the
+/// reported resolution is d_min / h), the lattice centred on the box. InputError when resolution < 2 or when the
 /// lattice would exceed `max_nodes`.
 VoxelGrid make_grid(const particles::Packing& packing, Real resolution, std::int64_t max_nodes);
 

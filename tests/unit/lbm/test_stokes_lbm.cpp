@@ -233,3 +233,20 @@ TEST_CASE("lbm: the permeameter reports K in m^2 consistent with the lattice", "
   // Cubic symmetry: the same K along x and z.
   CHECK(r.axes[0].K == Approx(r.axes[1].K).epsilon(1e-6));
 }
+
+TEST_CASE("lbm: the lattice covers the box: exactly on a cube, within h/2 otherwise", "[lbm]") {
+  // A lattice face inside or beyond a wall removes or adds the wall's fluid layer (docs/lbm.md).
+  particles::Packing p;
+  p.box.hi = Vec3(7.15e-3, 7.15e-3, 7.15e-3);
+  p.spheres.add(Vec3(3e-3, 3e-3, 3e-3), 0.5e-3);
+  for (double R : {6.0, 9.0, 12.0}) {
+    const VoxelGrid g = make_grid(p, R, 1 << 24);
+    INFO("R " << R);
+    CHECK(g.box_mismatch(p.box) < 1e-12);
+    CHECK(std::abs(g.h - 1e-3 / R) < 0.5 * g.h / static_cast<double>(g.n[0]) + 1e-15);
+    CHECK(std::abs(g.origin[0]) < 1e-15);
+  }
+  p.box.hi = Vec3(7.15e-3, 7.15e-3, 9.4e-3);
+  const VoxelGrid g = make_grid(p, 9, 1 << 24);
+  for (int a = 0; a < 3; ++a) CHECK(std::abs(static_cast<double>(g.n[a]) * g.h - p.box.size()[a]) <= 0.5 * g.h);
+}
