@@ -51,25 +51,27 @@ for c, rs in cases.items():
         r2, r3 = R[-2], R[-1]; k2, k3 = K[-2], K[-1]
         b = (k2 - k3) / (1 / r2 - 1 / r3)
         K_inf = k3 - b / r3; how = "first order" + (f" (observed p = {p:.2f})" if p else " (no monotone order)")
+    # The first-order extrapolation through the two finest lattices bounds how far K_inf can move.
+    K_inf1 = K[-1] - (K[-2] - K[-1]) / (1 / R[-2] - 1 / R[-1]) / R[-1]
     P = pfv[0]
     summary.append(dict(case=c, n=int(P["n_spheres"]), M=float(P["fine_mass_ratio"]), porosity=float(P["porosity"]),
                         R=R, K=K, times=[x[2] for x in lbm], K_inf=K_inf, how=how, K_pfv=float(P["K"]),
                         t_pfv=float(P["process_s"]), K_kc=float(P["kozeny_carman_K"]), K_vdh=float(P["van_der_hoef_K"]),
-                        finest_change=abs(k3 - k2) / k3))
+                        finest_change=abs(k3 - k2) / k3, K_inf1=K_inf1))
 
-print("| packing | spheres | M | porosity | LBM K at R = ... [m^2] | K_inf (extrapolation) | PFV / K_inf | LBM finest / K_inf | Kozeny-Carman / K_inf | van der Hoef / K_inf | PFV s | LBM finest s |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| packing | spheres | M | porosity | LBM K at R = ... [m^2] | K_inf (extrapolation) | first-order K_inf | PFV / K_inf | LBM finest / K_inf | Kozeny-Carman / K_inf | van der Hoef / K_inf | PFV s | LBM finest s |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for s in summary:
     ks = ", ".join(f"{r:g}: {k:.3e}" for r, k in zip(s["R"], s["K"]))
     print(f"| {s['case']} | {s['n']} | {s['M']:g} | {s['porosity']:.3f} | {ks} | {s['K_inf']:.3e} ({s['how']}) | "
-          f"{s['K_pfv'] / s['K_inf']:.3f} | {s['K'][-1] / s['K_inf']:.3f} | {s['K_kc'] / s['K_inf']:.3f} | "
+          f"{s['K_inf1']:.3e} | {s['K_pfv'] / s['K_inf']:.3f} | {s['K'][-1] / s['K_inf']:.3f} | {s['K_kc'] / s['K_inf']:.3f} | "
           f"{s['K_vdh'] / s['K_inf']:.3f} | {s['t_pfv']:.2f} | {s['times'][-1]:.0f} |")
 
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.3))
 for i, s in enumerate(summary):
     col = f"C{i}"
     inv = [1 / r for r in s["R"]]
-    a1.plot([0] + inv, [1] + [k / s["K_inf"] for k in s["K"]], "o-", color=col, label=f"{s['case']}: LBM")
+    a1.plot(inv + [0], [k / s["K_inf"] for k in s["K"]] + [1], "o-", color=col, label=f"{s['case']}: LBM")
     a1.plot([0], [s["K_pfv"] / s["K_inf"]], "s", color=col, ms=8, mfc="none")
     a1.plot([0], [s["K_kc"] / s["K_inf"]], "^", color=col, mfc="none")
     err = lambda k: abs(k / s["K_inf"] - 1) * 100
