@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace p2f::lbm {
 
@@ -40,9 +41,15 @@ LbmPermeabilityReport measure_permeability_lbm(const particles::Packing& packing
     p.balance_tolerance = o.balance_tolerance;
     p.max_iterations = o.max_iterations;
     p.keep_fields = o.keep_fields;
-    p.on_check = [axis](std::int64_t iterations, Real, Real change, Real balance) {
-      spdlog::debug("lbm: axis {}: iteration {}: relative change of the flux {:.3e}, flux balance {:.3e}", axis,
-                    iterations, change, balance);
+    // Every check in the debug log; every 10 s in the ordinary log (a solve takes minutes).
+    auto last_line = std::make_shared<Stopwatch>();
+    p.on_check = [axis, last_line, tol = o.tolerance](std::int64_t iterations, Real, Real change, Real balance) {
+      constexpr const char* name[3] = {"x", "y", "z"};
+      const bool show = last_line->seconds() > 10.0;
+      if (show) last_line->restart();
+      spdlog::log(show ? spdlog::level::info : spdlog::level::debug,
+                  "lbm: axis {}: iteration {}: relative change of the flux {:.2e} (stops below {:.0e}), flux "
+                  "balance {:.2e}", name[axis], iterations, change, tol, balance);
     };
     LbmAxis x;
     x.axis = axis;
