@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "perm_json.hpp"
 #include "pore_output.hpp"
 
 #include "core/error.hpp"
@@ -117,19 +118,10 @@ nlohmann::json json_report(const PermOptions& o, const pfv::PermeabilityReport& 
                    {"blocked_throats", g.n_blocked_throats},
                    {"negligible_throats", g.n_negligible_throats},
                    {"negative_void_cells", g.n_negative_void}};
-  j["porosity"] = m.porosity;
-  j["d_star"] = m.d_star;
-  j["d10"] = m.d10;
-  j["sauter_diameter"] = m.sauter_diameter;
+  put_packing_measures(j, m);
   for (const auto& a : r.axes) {
-    nlohmann::json x;
-    x["axis"] = axis_name[a.axis];
-    x["K"] = a.K;
-    x["K_star"] = a.K_star;
-    x["hydraulic_conductivity"] = a.hydraulic_conductivity;
-    x["Q_in"] = a.inflow;
-    x["Q_out"] = a.outflow;
-    x["mass_balance"] = a.mass_balance;
+    nlohmann::json x =
+        axis_json(a.axis, a.K, a.K_star, a.hydraulic_conductivity, a.inflow, a.outflow, a.mass_balance);
     x["solver"] = std::string(linalg::to_string(a.flow.solver.used));
     x["iterations"] = a.flow.solver.iterations;
     x["relative_residual"] = a.flow.solver.relative_residual;

@@ -1,4 +1,5 @@
 #include "cmd_perm_lbm.hpp"
+#include "perm_json.hpp"
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -63,19 +64,10 @@ nlohmann::json json_report(const PermOptions& o, const lbm::LbmPermeabilityRepor
                   {"box_mismatch", r.box_mismatch},
                   {"porosity", r.lattice_porosity}, {"tau", o.lbm_tau}};
   j["walls"] = o.walls;
-  j["porosity"] = m.porosity;
-  j["d_star"] = m.d_star;
-  j["d10"] = m.d10;
-  j["sauter_diameter"] = m.sauter_diameter;
+  put_packing_measures(j, m);
   for (const auto& a : r.axes) {
-    nlohmann::json x;
-    x["axis"] = axis_name[a.axis];
-    x["K"] = a.K;
-    x["K_star"] = a.K_star;
-    x["hydraulic_conductivity"] = a.hydraulic_conductivity;
-    x["Q_in"] = a.inflow;
-    x["Q_out"] = a.outflow;
-    x["mass_balance"] = a.solve.flux_balance;
+    nlohmann::json x =
+        axis_json(a.axis, a.K, a.K_star, a.hydraulic_conductivity, a.inflow, a.outflow, a.solve.flux_balance);
     x["closed_pocket_nodes"] = a.dead_nodes;
     x["iterations"] = a.solve.iterations;
     x["converged"] = a.solve.converged;
