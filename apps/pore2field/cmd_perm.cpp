@@ -1,5 +1,5 @@
 #include "commands.hpp"
-#include "perm_json.hpp"
+#include "perm_report.hpp"
 #include "pore_output.hpp"
 
 #include "core/error.hpp"
@@ -43,8 +43,6 @@ linalg::SolverKind parse_solver(const std::string& s) {
   throw input_error({}, "--solver", s, "must be auto, cholmod or amg");
 }
 
-constexpr const char* axis_name[3] = {"x", "y", "z"};
-
 /// Largest system `--solver auto` gives to CHOLMOD in `perm` [unknowns].
 constexpr std::int64_t perm_direct_max_unknowns = 50000;
 /// Above this porosity, and at this size ratio or more, perm warns that the model leaves its
@@ -73,14 +71,9 @@ std::string text_report(const PermOptions& o, const pfv::PermeabilityReport& r, 
       row("isolated cells", fmt::format("{} ({:.3e} m^3 of void, no flux)", a.flow.n_isolated_cells,
                                         a.flow.isolated_void_volume));
   }
-  out += "estimates:                    K [m^2]        K*        PFV/estimate\n";
-  const double K_pfv = r.axes.front().K;
-  for (const auto& e : r.estimates)
-    out += fmt::format("  {:<26} {:.6e}   {:.6g}   {:.4g}\n", e.name, e.K, e.K_star, e.K > 0 ? K_pfv / e.K : 0.0);
+  out += estimates_text("PFV", r.estimates, r.axes.front().K);
   out += fmt::format("  {:<26} {}\n", "geometry", r.geometry_summary);
-  std::string times = fmt::format("read {:.3f} s", read_s);
-  for (const auto& [name, s] : r.times.phases()) times += fmt::format(", {} {:.3f} s", name, s);
-  row("times", times);
+  row("times", times_text(read_s, r.times));
   row("peak memory", fmt::format("{:.1f} MB", static_cast<double>(peak_memory_bytes()) / 1e6));
   return out;
 }
@@ -128,10 +121,7 @@ nlohmann::json json_report(const PermOptions& o, const pfv::PermeabilityReport& 
     x["isolated_cells"] = a.flow.n_isolated_cells;
     j["axes"].push_back(x);
   }
-  for (const auto& e : r.estimates) j["estimates"][e.name] = {{"K", e.K}, {"K_star", e.K_star}};
-  j["times"]["read"] = read_s;
-  for (const auto& [name, s] : r.times.phases()) j["times"][name] = s;
-  j["peak_memory_bytes"] = peak_memory_bytes();
+  put_estimates_and_times(j, r.estimates, read_s, r.times);
   return j;
 }
 

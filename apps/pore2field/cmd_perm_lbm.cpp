@@ -1,5 +1,5 @@
 #include "cmd_perm_lbm.hpp"
-#include "perm_json.hpp"
+#include "perm_report.hpp"
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -15,8 +15,6 @@
 namespace p2f::app {
 
 namespace {
-
-constexpr const char* axis_name[3] = {"x", "y", "z"};
 
 std::string text_report(const PermOptions& o, const lbm::LbmPermeabilityReport& r, double read_s) {
   const auto& m = r.measures;
@@ -43,13 +41,8 @@ std::string text_report(const PermOptions& o, const lbm::LbmPermeabilityReport& 
     row("lattice speed", fmt::format("{:.1f} M node updates/s on {} process{}", a.solve.mlups, a.solve.ranks,
                                      a.solve.ranks > 1 ? "es" : ""));
   }
-  out += "estimates:                    K [m^2]        K*        LBM/estimate\n";
-  const double K0 = r.axes.front().K;
-  for (const auto& e : r.estimates)
-    out += fmt::format("  {:<26} {:.6e}   {:.6g}   {:.4g}\n", e.name, e.K, e.K_star, e.K > 0 ? K0 / e.K : 0.0);
-  std::string times = fmt::format("read {:.3f} s", read_s);
-  for (const auto& [name, s] : r.times.phases()) times += fmt::format(", {} {:.3f} s", name, s);
-  row("times", times);
+  out += estimates_text("LBM", r.estimates, r.axes.front().K);
+  row("times", times_text(read_s, r.times));
   row("peak memory", fmt::format("{:.1f} MB (this process)", static_cast<double>(peak_memory_bytes()) / 1e6));
   return out;
 }
@@ -78,10 +71,7 @@ nlohmann::json json_report(const PermOptions& o, const lbm::LbmPermeabilityRepor
     x["seconds"] = a.solve.seconds;
     j["axes"].push_back(x);
   }
-  for (const auto& e : r.estimates) j["estimates"][e.name] = {{"K", e.K}, {"K_star", e.K_star}};
-  j["times"]["read"] = read_s;
-  for (const auto& [name, s] : r.times.phases()) j["times"][name] = s;
-  j["peak_memory_bytes"] = peak_memory_bytes();
+  put_estimates_and_times(j, r.estimates, read_s, r.times);
   return j;
 }
 

@@ -1,4 +1,5 @@
 #include "pore_output.hpp"
+#include "perm_report.hpp"
 
 #include "core/provenance.hpp"
 #include "io/results_file.hpp"
@@ -9,7 +10,6 @@ namespace p2f::app {
 io::PoreFrame pore_frame(const particles::Packing& packing, const pfv::PermeabilityReport& r) {
   using namespace triangulation;
   io::PoreFrame f = sim::pore_mesh_frame(r.mesh, packing.spheres);
-  static constexpr const char* axis_name[3] = {"x", "y", "z"};
   for (const auto& a : r.axes)
     f.cell_fields.push_back({std::string("pressure_") + axis_name[a.axis], "Pa", a.flow.cell_pressure, {}});
   f.cell_fields.push_back({"void_volume", "m^3", r.geometry.void_volume, {}});

@@ -320,13 +320,15 @@ void finalise_mpi_at_exit() {
   if (mpi_started_here && !finalised) MPI_Finalize();
 }
 
-plb::Box3D layer(const Layout& L, int axis, plb::plint index) {
-  plb::Box3D b = L.interior();
+/// The plane `index` of `box` across `axis`.
+plb::Box3D slice(plb::Box3D b, int axis, plb::plint index) {
   if (axis == 0) b.x0 = b.x1 = index;
   if (axis == 1) b.y0 = b.y1 = index;
   if (axis == 2) b.z0 = b.z1 = index;
   return b;
 }
+
+plb::Box3D layer(const Layout& L, int axis, plb::plint index) { return slice(L.interior(), axis, index); }
 
 /// The nodes MirrorFaces fills next to a mirror face: the interior layer, and along a no-slip
 /// axis its bounce-back ghost nodes too (a wall node next to the face receives from the ghost
@@ -412,27 +414,17 @@ StokesResult solve_stokes(const VoxelGrid& grid, const StokesParams& p) {
   plb::MultiBlockLattice3D<T, P2F_DESCRIPTOR> lattice(L.lattice_size(0), L.lattice_size(1), L.lattice_size(2),
                                                       new StokesTrt(omega_plus, omega_minus, force));
   for (int a = 0; a < 3; ++a) lattice.periodicity().toggle(a, !L.ghost[a]);
-  // Ghost layers: no dynamics (overwritten through MirrorFaces) or no-slip bounce-back walls.
-  for (int a = 0; a < 3; ++a) {
-    if (!L.ghost[a]) continue;
-    for (plb::plint index : {plb::plint(0), L.lattice_size(a) - 1}) {
-      plb::Box3D slab = lattice.getBoundingBox();
-      if (a == 0) slab.x0 = slab.x1 = index;
-      if (a == 1) slab.y0 = slab.y1 = index;
-      if (a == 2) slab.z0 = slab.z1 = index;
-      if (p.faces[a] != Face::no_slip) plb::defineDynamics(lattice, slab, new plb::NoDynamics<T, P2F_DESCRIPTOR>(1.));
+  // Ghost layers: no dynamics (overwritten through MirrorFaces) or no-slip bounce-back walls;
+  // the no-slip slabs come second, so they own the edges they share with the others.
+  for (const bool no_slip : {false, true})
+    for (int a = 0; a < 3; ++a) {
+      if (!L.ghost[a] || (p.faces[a] == Face::no_slip) != no_slip) continue;
+      for (plb::plint index : {plb::plint(0), L.lattice_size(a) - 1}) {
+        plb::Box3D slab = slice(lattice.getBoundingBox(), a, index);
+        if (no_slip) plb::defineDynamics(lattice, slab, new plb::BounceBack<T, P2F_DESCRIPTOR>(1.));
+        else plb::defineDynamics(lattice, slab, new plb::NoDynamics<T, P2F_DESCRIPTOR>(1.));
+      }
     }
-  }
-  for (int a = 0; a < 3; ++a) {  // no-slip slabs last: they own the edges they share
-    if (!L.ghost[a] || p.faces[a] != Face::no_slip) continue;
-    for (plb::plint index : {plb::plint(0), L.lattice_size(a) - 1}) {
-      plb::Box3D slab = lattice.getBoundingBox();
-      if (a == 0) slab.x0 = slab.x1 = index;
-      if (a == 1) slab.y0 = slab.y1 = index;
-      if (a == 2) slab.z0 = slab.z1 = index;
-      plb::defineDynamics(lattice, slab, new plb::BounceBack<T, P2F_DESCRIPTOR>(1.));
-    }
-  }
   plb::applyProcessingFunctional(new AssignSolids(&grid, L), lattice.getBoundingBox(), lattice);
   plb::applyProcessingFunctional(new StartAtRest, lattice.getBoundingBox(), lattice);
   for (int a = 0; a < 3; ++a) {

@@ -111,17 +111,16 @@ void voxelise(const particles::Packing& packing, const std::array<bool, 3>& peri
 
 std::int64_t fill_dead_pockets(VoxelGrid& g, int axis, const std::array<bool, 3>& periodic) {
   const std::int64_t total = g.size();
-  std::vector<std::int32_t> label(static_cast<std::size_t>(total), -1);
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(total), 0);
   std::vector<std::int64_t> stack;
   std::int64_t n_filled = 0;
-  std::int32_t next = 0;
   std::vector<std::int64_t> members;
   for (std::int64_t start = 0; start < total; ++start) {
-    if (g.solid[static_cast<std::size_t>(start)] || label[static_cast<std::size_t>(start)] >= 0) continue;
+    if (g.solid[static_cast<std::size_t>(start)] || seen[static_cast<std::size_t>(start)]) continue;
     bool low = false, high = false;
     members.clear();
     stack.assign(1, start);
-    label[static_cast<std::size_t>(start)] = next;
+    seen[static_cast<std::size_t>(start)] = 1;
     while (!stack.empty()) {
       const std::int64_t k = stack.back();
       stack.pop_back();
@@ -143,12 +142,11 @@ std::int64_t fill_dead_pockets(VoxelGrid& g, int axis, const std::array<bool, 3>
             }
             if (out) continue;
             const auto nk = static_cast<std::size_t>(g.index(q[0], q[1], q[2]));
-            if (g.solid[nk] || label[nk] >= 0) continue;
-            label[nk] = next;
+            if (g.solid[nk] || seen[nk]) continue;
+            seen[nk] = 1;
             stack.push_back(static_cast<std::int64_t>(nk));
           }
     }
-    ++next;
     if (!(low && high)) {
       for (std::int64_t k : members) g.solid[static_cast<std::size_t>(k)] = 1;
       n_filled += static_cast<std::int64_t>(members.size());
