@@ -19,7 +19,7 @@ int run_scenario(const RunOptions& o, const Context& ctx) {
   if (o.scenario.empty() && o.restart.empty())
     throw InputError("pore2field run: give a scenario file, or --restart <checkpoint> (or both)");
   std::optional<sim::RestartPoint> restart;
-  if (!o.restart.empty()) restart = sim::RestartPoint{o.restart, io::read_checkpoint(o.restart)};
+  if (!o.restart.empty()) restart = sim::RestartPoint{o.restart, sim::read_run_checkpoint(o.restart)};
   // A restart runs the scenario stored in the checkpoint unless one is given.
   const std::string source = o.scenario.empty() ? o.restart + ":/metadata/resolved_config" : o.scenario;
   config::Scenario sc = o.scenario.empty() ? config::parse_scenario(restart->data.metadata.resolved_config, source)

@@ -9,6 +9,7 @@
 /// coarse-sized cell). Verlet lists: a pair is a candidate when the gap between the spheres is
 /// below 2 margin, so the list stays valid until some sphere has moved (plus grown) by margin.
 
+#include "core/state_fields.hpp"
 #include "core/types.hpp"
 
 #include <cstdint>
@@ -33,6 +34,14 @@ struct BroadPhaseStats {
   std::size_t n_cells = 0;     ///< Cells over all levels.
   std::size_t n_candidates = 0;
 };
+
+template <class Self, class V>
+  requires state::Of<Self, BroadPhaseStats>
+void describe(Self& s, V& v) {
+  v.field("n_levels", s.n_levels, "1");
+  v.field("n_cells", s.n_cells, "1");
+  v.field("n_candidates", s.n_candidates, "1");
+}
 
 /// Finds every pair (i, j), i < j, with |x_i - x_j| < R_i + R_j + 2 margin. `margin` [m] >= 0.
 /// Deterministic and independent of the thread count (each sphere's partners are found and

@@ -36,6 +36,11 @@ std::vector<std::string> contact_law_names() {
   return names;
 }
 
+const std::vector<std::string>& enum_names(ContactLawKind) {
+  static const std::vector<std::string> names = contact_law_names();  // the table is in enum order
+  return names;
+}
+
 bool parse_contact_law(const std::string& name, ContactLawKind& kind) {
   for (std::size_t k = 0; k < detail::table.size(); ++k) {
     if (name == detail::table[k].name) {

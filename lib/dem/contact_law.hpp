@@ -22,6 +22,8 @@ std::string to_string(ContactLawKind kind);
 std::vector<std::string> contact_law_names();
 /// The law called `name`, or false when there is none.
 bool parse_contact_law(const std::string& name, ContactLawKind& kind);
+/// Every law's name, indexed by the enum's value (for the state files).
+const std::vector<std::string>& enum_names(ContactLawKind);
 
 /// Linear elastic normal spring and incremental tangential spring (docs/MODEL.md section 1,
 /// eq. 1-3): K_n = 2 E R_i R_j / (R_i + R_j), F_n = K_n d, K_t = alpha K_n.

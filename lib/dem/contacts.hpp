@@ -53,4 +53,35 @@ struct WallContacts {
              std::size_t n_particles);
 };
 
+template <class Self, class V>
+  requires state::Of<Self, PairContacts>
+void describe(Self& c, V& v) {
+  using state::Per;
+  v.field("first", c.first, "1", Per::pair);
+  v.field("second", c.second, "1", Per::pair);
+  v.field("shear", c.shear, "N", Per::pair);
+  v.field("normal", c.normal, "1", Per::pair);
+  v.field("overlap", c.overlap, "m", Per::pair);
+  v.field("stiffness", c.stiffness, "N/m", Per::pair);
+  v.field("force", c.force, "N", Per::pair);
+  v.field("moment", c.moment, "N", Per::pair);
+  v.field("first_start", c.first_start, "1", Per::sphere_plus_one);
+  v.field("second_start", c.second_start, "1", Per::sphere_plus_one);
+  v.field("by_second", c.by_second, "1", Per::pair);
+}
+
+template <class Self, class V>
+  requires state::Of<Self, WallContacts>
+void describe(Self& c, V& v) {
+  using state::Per;
+  v.field("particle", c.particle, "1", Per::wall_contact);
+  v.field("wall", c.wall, "1", Per::wall_contact);
+  v.field("shear", c.shear, "N", Per::wall_contact);
+  v.field("overlap", c.overlap, "m", Per::wall_contact);
+  v.field("stiffness", c.stiffness, "N/m", Per::wall_contact);
+  v.field("force", c.force, "N", Per::wall_contact);
+  v.field("moment", c.moment, "N", Per::wall_contact);
+  v.field("particle_start", c.particle_start, "1", Per::sphere_plus_one);
+}
+
 }  // namespace p2f::dem

@@ -1,6 +1,7 @@
 #pragma once
 /// \file Parameters of the DEM engine (YAML section `dem`).
 
+#include "core/state_fields.hpp"
 #include "core/types.hpp"
 #include "dem/contact_law.hpp"
 
@@ -33,5 +34,19 @@ struct DemParams {
   /// Throws InputError (without location) naming the first rule broken.
   void validate() const;
 };
+
+template <class Self, class V>
+  requires state::Of<Self, DemParams>
+void describe(Self& p, V& v) {
+  v.field("time_step", p.time_step, "s");
+  v.field("time_step_safety", p.time_step_safety, "1");
+  v.field("damping", p.damping, "1");
+  v.field("gravity", p.gravity, "m/s^2");
+  v.field("verlet_margin", p.verlet_margin, "1");
+  v.field("contact_law", p.contact_law, "1");
+  v.field("threads", p.threads, "1");
+  v.field("check_interval", p.check_interval, "1");
+  v.field("max_overlap_ratio", p.max_overlap_ratio, "1");
+}
 
 }  // namespace p2f::dem

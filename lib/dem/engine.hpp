@@ -19,7 +19,7 @@
 #include "dem/broad_phase.hpp"
 #include "dem/contacts.hpp"
 #include "dem/dem_params.hpp"
-#include "dem/engine_snapshot.hpp"
+#include "dem/engine_state.hpp"
 #include "dem/walls.hpp"
 #include "particles/material.hpp"
 #include "particles/particle_set.hpp"
@@ -58,10 +58,10 @@ class DemEngine {
   /// search, no initial force pass, so that stepping it gives bit for bit what stepping the
   /// original would have given (for any thread count: the trajectory does not depend on it).
   /// Throws InputError naming the first broken rule when the snapshot is inconsistent
-  /// (EngineSnapshot::validate()).
-  static DemEngine restore(EngineSnapshot snapshot);
+  /// (EngineState::validate()).
+  static DemEngine restore(EngineState snapshot);
   /// The complete state between two steps (a copy, O(spheres + slots)).
-  EngineSnapshot snapshot() const;
+  EngineState snapshot() const;
 
   /// Advances up to `n_steps` steps; stops early (status unstable) when a check fails.
   Status run(std::int64_t n_steps, Progress* progress = nullptr);
@@ -76,26 +76,26 @@ class DemEngine {
   /// angle, the radii) or taking a snapshot throws RunError.
   void compute_contact_forces();
 
-  const particles::ParticleSet& particles() const { return spheres_; }
+  const particles::ParticleSet& particles() const { return state_.spheres; }
   /// Mutable access, e.g. to fill external_force. Changing positions or radii by hand requires
   /// invalidate_neighbours().
-  particles::ParticleSet& particles() { return spheres_; }
+  particles::ParticleSet& particles() { return state_.spheres; }
   /// Forces a neighbour-list rebuild at the next step.
   void invalidate_neighbours() {
     require_no_forces_ahead("invalidate_neighbours");
-    needs_rebuild_ = true;
+    state_.verlet.needs_rebuild = true;
   }
 
-  const WallState& walls() const { return walls_; }
+  const WallState& walls() const { return state_.walls; }
   /// Wall controls; may be changed between steps (e.g. switch a wall to stress control).
   WallParams& wall_params() {
     require_no_forces_ahead("wall_params");
-    return wall_params_;
+    return state_.wall_params;
   }
-  const PairContacts& contacts() const { return pairs_; }
-  const WallContacts& wall_contacts() const { return wall_slots_; }
-  const particles::Material& material() const { return material_; }
-  const DemParams& params() const { return params_; }
+  const PairContacts& contacts() const { return state_.pairs; }
+  const WallContacts& wall_contacts() const { return state_.wall_contacts; }
+  const particles::Material& material() const { return state_.material; }
+  const DemParams& params() const { return state_.params; }
 
   /// Sets the sphere-sphere friction angle [rad] (lubrication stage of the packer).
   void set_friction_angle(Real phi);
@@ -104,7 +104,7 @@ class DemEngine {
   void scale_radii(Real factor);
 
   /// Time step in use [s].
-  Real time_step() const { return dt_; }
+  Real time_step() const { return state_.stepping.time_step; }
   /// Critical time step of the current contact network [s] (docs/MODEL.md section 1):
   /// min_i min(sqrt(m_i / sum K_n), sqrt(I_i / sum K_t l^2)) over spheres with contacts, or the
   /// P-wave estimate min_i R_i sqrt(rho / E) when there are none.
@@ -115,7 +115,7 @@ class DemEngine {
   /// L = (2 / omega)(sqrt(1 + zeta^2) - zeta), zeta = lambda / (2 omega); stable_time_step() and
   /// the automatic time step shrink accordingly.
   void set_drag_rate(Real lambda);
-  Real drag_rate() const { return drag_rate_; }
+  Real drag_rate() const { return state_.stepping.drag_rate; }
   /// Critical step with the drag [s]: L / sqrt(2) with omega = sqrt(2) / critical_time_step()
   /// (the Gershgorin bound of the contacts' frequency), i.e. critical_time_step() x (sqrt(1 +
   /// zeta^2) - zeta) with zeta = lambda critical / (2 sqrt(2)): the same margin 1 / sqrt(2) on
@@ -124,13 +124,13 @@ class DemEngine {
   Real stable_time_step() const;
   /// Outward normal force on each wall from outside the DEM, e.g. the fluid pressure [N]; added
   /// to the spheres' force on the wall for its servo and its stress.
-  void set_wall_external_force(const std::array<Real, n_walls>& force) { walls_.external_force = force; }
-  Real time() const { return time_; }
-  std::int64_t step_count() const { return step_count_; }
-  std::int64_t n_rebuilds() const { return n_rebuilds_; }
-  const BroadPhaseStats& broad_phase_stats() const { return broad_phase_; }
+  void set_wall_external_force(const std::array<Real, n_walls>& force) { state_.walls.external_force = force; }
+  Real time() const { return state_.stepping.time; }
+  std::int64_t step_count() const { return state_.stepping.step_count; }
+  std::int64_t n_rebuilds() const { return state_.stepping.n_rebuilds; }
+  const BroadPhaseStats& broad_phase_stats() const { return state_.broad_phase; }
   /// Verlet margin [m].
-  Real margin() const { return margin_; }
+  Real margin() const { return state_.verlet.margin; }
   /// Energy terms now (computes the elastic energy: O(contacts)).
   EnergyBalance energy() const;
   /// Number of touching sphere-sphere and sphere-wall contacts.
@@ -159,40 +159,12 @@ class DemEngine {
   Real kinetic_energy() const;
   Real potential_energy() const;
 
-  particles::ParticleSet spheres_;
-  particles::Material material_;
-  DemParams params_;
-  WallParams wall_params_;
-  WallState walls_;
-  PairContacts pairs_;
-  WallContacts wall_slots_;
-  BroadPhaseStats broad_phase_;
+  EngineState state_;  ///< Everything a snapshot holds (engine_state.hpp).
   int threads_ = 1;
-  Real margin_ = 0.0;
-  Real min_radius_ = 0.0;  ///< Smallest radius [m] (set at rebuild, scaled by growth).
-  Real dt_ = 0.0;
-  Real drag_rate_ = 0.0;
-  Real time_ = 0.0;
-  std::int64_t step_count_ = 0;
-  std::int64_t n_rebuilds_ = 0;
-  bool needs_rebuild_ = true;
   bool contact_forces_ready_ = false;  ///< compute_contact_forces() ran for the coming step.
   // The contact forces and moments summed per sphere for the coming step (recomputed every
   // step: not part of the snapshot).
   std::vector<Vec3> contact_force_, contact_torque_;
-  // Verlet reference state: positions and radii at the last rebuild, the largest displacement
-  // plus growth since, and the walls' largest displacement since.
-  std::vector<Vec3> reference_position_;
-  std::vector<Real> reference_radius_;
-  Box reference_box_;
-  Real max_travel_ = 0.0;
-  // Energy accounting.
-  Real initial_energy_ = 0.0;
-  Real initial_potential_ = 0.0;
-  Real work_in_ = 0.0;
-  Real step_kinetic_ = 0.0;    ///< Kinetic energy after the last step.
-  Real step_potential_ = 0.0;  ///< Gravity potential after the last step.
-  bool warned_time_step_ = false;
 };
 
 }  // namespace p2f::dem

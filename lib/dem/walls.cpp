@@ -10,6 +10,11 @@
 
 namespace p2f::dem {
 
+const std::vector<std::string>& enum_names(WallMode) {
+  static const std::vector<std::string> names{"fixed", "velocity", "stress"};
+  return names;
+}
+
 Real WallState::area(int w) const {
   const Vec3 size = box.size();
   const int a = wall_axis(w);

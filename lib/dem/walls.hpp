@@ -7,9 +7,12 @@
 /// the normal force the spheres exert on the wall divided by the wall's current area.
 
 #include "core/box_faces.hpp"
+#include "core/state_fields.hpp"
 #include "core/types.hpp"
 
 #include <array>
+#include <string>
+#include <vector>
 
 namespace p2f::dem {
 
@@ -61,5 +64,37 @@ struct WallState {
 /// forces of this step. `max_step` [m] is the default servo bound per step (max_velocity = 0).
 std::array<Real, n_walls> wall_velocities(const WallParams& params, const WallState& state, Real dt,
                                           Real max_step);
+
+/// "fixed", "velocity", "stress", indexed by the enum's value.
+const std::vector<std::string>& enum_names(WallMode);
+
+template <class Self, class V>
+  requires state::Of<Self, WallControl>
+void describe(Self& c, V& v) {
+  v.field("mode", c.mode, "1");
+  v.field("velocity", c.velocity, "m/s");
+  v.field("target_stress", c.target_stress, "Pa");
+  v.field("servo_gain", c.servo_gain, "1");
+  v.field("max_velocity", c.max_velocity, "m/s");
+}
+
+template <class Self, class V>
+  requires state::Of<Self, WallParams>
+void describe(Self& p, V& v) {
+  for (int w = 0; w < n_walls; ++w) v.group(wall_name(w), p.faces[static_cast<std::size_t>(w)]);
+  v.field("friction_angle", p.friction_angle, "rad");
+}
+
+/// Per-wall arrays in the order x_min, x_max, ..., z_max.
+template <class Self, class V>
+  requires state::Of<Self, WallState>
+void describe(Self& s, V& v) {
+  v.group("box", s.box);
+  v.field("velocity", s.velocity, "m/s");
+  v.field("force", s.force, "N");
+  v.field("stiffness", s.stiffness, "N/m");
+  v.field("displacement", s.displacement, "m");
+  v.field("external_force", s.external_force, "N");
+}
 
 }  // namespace p2f::dem

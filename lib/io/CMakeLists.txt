@@ -2,6 +2,8 @@ p2f_add_module(io
   SOURCES
     atomic_file.cpp
     checkpoint_file.cpp
+    csv_file.cpp
+    state_file.cpp
     describe_file.cpp
     metadata.cpp
     output_params.cpp

@@ -74,24 +74,26 @@ void describe_results(Out out, hid_t file) {
   fmt::format_to(out, "\n");
 }
 
-void describe_checkpoint(Out out, const std::string& path) {
-  const CheckpointData data = read_checkpoint(path);
-  const dem::EngineSnapshot& s = data.snapshot;
+void describe_checkpoint(Out out, hid_t file, const std::string& path) {
+  dem::EngineState s;
+  FileMetadata meta;
+  read_checkpoint_file(path, s, meta, [](StateReader&) {});
   const auto touching = [](const std::vector<Real>& overlap) {
     return std::count_if(overlap.begin(), overlap.end(), [](Real d) { return d > 0.0; });
   };
   fmt::format_to(out, "spheres:    {}\n", s.spheres.n());
-  fmt::format_to(out, "step:       {} (time {:.6g} s, time step {:.6g} s)\n", s.step_count, s.time,
-                 s.time_step);
+  fmt::format_to(out, "step:       {} (time {:.6g} s, time step {:.6g} s)\n", s.stepping.step_count, s.stepping.time,
+                 s.stepping.time_step);
   fmt::format_to(out, "box:        {} .. {} m\n", vec_str(s.walls.box.lo), vec_str(s.walls.box.hi));
   fmt::format_to(out, "contacts:   {} of {} sphere-sphere slots, {} of {} sphere-wall slots touching\n",
                  touching(s.pairs.overlap), s.pairs.size(), touching(s.wall_contacts.overlap),
                  s.wall_contacts.size());
   std::vector<std::string> names;
-  for (const auto& item : data.extras.reals) names.push_back("reals/" + item.first);
-  for (const auto& item : data.extras.integers) names.push_back("integers/" + item.first);
-  for (const auto& item : data.extras.strings) names.push_back("strings/" + item.first);
-  fmt::format_to(out, "extras:     {}\n",
+  if (detail::object_kind(file, "/run") == ObjectKind::group) {
+    Handle run = detail::open_group(file, "/run");
+    for (const detail::Child& c : detail::children(run.get())) names.push_back(c.name);
+  }
+  fmt::format_to(out, "run:        {}\n",
                  names.empty() ? std::string("(none)") : fmt::format("{}", fmt::join(names, ", ")));
 }
 
@@ -139,7 +141,7 @@ std::string describe_file(const std::string& path) {
     describe_provenance(out, meta);
     if (format == detail::packing_format) describe_packing(out, path);
     if (format == detail::results_format) describe_results(out, file.get());
-    if (format == detail::checkpoint_format) describe_checkpoint(out, path);
+    if (format == detail::checkpoint_format) describe_checkpoint(out, file.get(), path);
     fmt::format_to(out, "contents:\n");
     describe_tree(out, file.get(), "", 1);
     return text;

@@ -91,8 +91,8 @@ void write_xdmf_for(const std::string& h5_path, const std::string& xdmf_path);
 
 /// A readable summary of a pore2field HDF5 file for `pore2field info`: kind, provenance; for a
 /// packing N, box, porosity, radius min/mean/max; for results the number of frames and the time
-/// range; for a checkpoint N, step, time, time step, box, touching contacts and the extras'
-/// names; then the tree of groups and datasets with shapes, types and units (of a results file
+/// range; for a checkpoint N, step, time, time step, box, touching contacts and the names
+/// under /run; then the tree of groups and datasets with shapes, types and units (of a results file
 /// only the first and last frame). InputError if it is not a pore2field HDF5 file.
 std::string describe_file(const std::string& path);
 

@@ -53,7 +53,7 @@ void truncate_history(PackHistory& h, std::int64_t step) {
 /// The state growth goes back to after a crushed sphere: the engine and the packer's own
 /// variables at a step of the growth stage.
 struct GrowthSnapshot {
-  dem::EngineSnapshot engine;
+  dem::EngineState engine;
   Real growth_factor;
   bool goal_reached;
 };
@@ -61,7 +61,7 @@ struct GrowthSnapshot {
 /// A settled state of the lubrication stage and its friction, kept for going back to when the
 /// next friction step overshoots the target porosity.
 struct FrictionPoint {
-  dem::EngineSnapshot engine;
+  dem::EngineState engine;
   Real mu;
   Real growth_factor;
 };
@@ -158,9 +158,9 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
       // mean stress does not see): go back to a snapshot taken before it started and grow at
       // half the rate from there. A packing that never fails is not changed by this.
       const std::int64_t failed_at = e.step_count();
-      const std::size_t back = saved.back().engine.step_count + growth_snapshot_interval / 2 <= failed_at ? saved.size() - 1 : 0;
+      const std::size_t back = saved.back().engine.stepping.step_count + growth_snapshot_interval / 2 <= failed_at ? saved.size() - 1 : 0;
       GrowthSnapshot& g = saved[back];
-      spdlog::warn("pack: {}; growth goes back to step {} at half the rate", s.message, g.engine.step_count);
+      spdlog::warn("pack: {}; growth goes back to step {} at half the rate", s.message, g.engine.stepping.step_count);
       e = dem::DemEngine::restore(g.engine);
       growth_factor = g.growth_factor;
       goal_reached = g.goal_reached;
@@ -226,7 +226,7 @@ PackResult pack(const particles::Packing& cloud, const particles::Material& mate
         // between that one's and this one's.
         spdlog::info("pack: porosity {:.4f} at step {} with friction {:.4g} is below the target {}; back to step {} "
                      "(friction {:.4g})",
-                     m.porosity, step, mu, params.target_porosity, above->engine.step_count, above->mu);
+                     m.porosity, step, mu, params.target_porosity, above->engine.stepping.step_count, above->mu);
         mu_below = mu;
         e = dem::DemEngine::restore(above->engine);
         growth_factor = above->growth_factor;

@@ -1,6 +1,7 @@
 #pragma once
 /// \file The grain material of a sample (docs/MODEL.md section 1, eq. 1-3).
 
+#include "core/state_fields.hpp"
 #include "core/types.hpp"
 
 namespace p2f::particles {
@@ -21,5 +22,14 @@ struct Material {
   /// Throws InputError (without location) naming the first rule broken.
   void validate() const;
 };
+
+template <class Self, class V>
+  requires state::Of<Self, Material>
+void describe(Self& m, V& v) {
+  v.field("density", m.density, "kg/m^3");
+  v.field("young_modulus", m.young_modulus, "Pa");
+  v.field("stiffness_ratio", m.stiffness_ratio, "1");
+  v.field("friction_angle", m.friction_angle, "rad");
+}
 
 }  // namespace p2f::particles

@@ -1,6 +1,7 @@
 #pragma once
 /// \file Spheres as a structure of arrays with stable ids (docs/ARCHITECTURE.md "Data layout").
 
+#include "core/state_fields.hpp"
 #include "core/types.hpp"
 #include "geometry/measures.hpp"
 
@@ -49,6 +50,24 @@ class ParticleSet {
   std::vector<Real> radius;            ///< [m].
   std::vector<Real> mass;              ///< [kg].
   std::vector<Real> inertia;           ///< Moment of inertia about the centre [kg m^2].
+
+  /// The fields, for the state visitors (core/state_fields.hpp).
+  template <class Self, class V>
+    requires state::Of<Self, ParticleSet>
+  friend void describe(Self& s, V& v) {
+    using state::Per;
+    v.field("id", s.id, "1", Per::sphere);
+    v.field("next_id", s.next_id_, "1");
+    v.field("position", s.position, "m", Per::sphere);
+    v.field("velocity", s.velocity, "m/s", Per::sphere);
+    v.field("angular_velocity", s.angular_velocity, "rad/s", Per::sphere);
+    v.field("force", s.force, "N", Per::sphere);
+    v.field("torque", s.torque, "N*m", Per::sphere);
+    v.field("external_force", s.external_force, "N", Per::sphere);
+    v.field("radius", s.radius, "m", Per::sphere);
+    v.field("mass", s.mass, "kg", Per::sphere);
+    v.field("inertia", s.inertia, "kg*m^2", Per::sphere);
+  }
 
  private:
   ParticleId next_id_ = 0;

@@ -13,6 +13,7 @@
 /// redone only when the set of imposed faces, the bulk modulus or dt changes, so consecutive
 /// steps of a coupled run cost one back-substitution each.
 
+#include "core/state_fields.hpp"
 #include "linalg/spd_solver.hpp"
 #include "pfv/pore_geometry.hpp"
 
@@ -73,6 +74,26 @@ struct FlowSolution {
   double assemble_s = 0.0;             ///< Time to assemble the system [s].
   double flux_s = 0.0;                 ///< Time to compute the fluxes [s].
 };
+
+/// A solution's state (for checkpoints): everything but the solver report and the timings.
+template <class Self, class V>
+  requires state::Of<Self, FlowSolution>
+void describe(Self& f, V& v) {
+  using state::Per;
+  v.field("cell_pressure", f.cell_pressure, "Pa", Per::any);
+  v.field("isolated", f.isolated, "1", Per::any);
+  v.field("throat_flux", f.throat_flux, "m^3/s", Per::any);
+  v.field("face_inflow", f.face_inflow, "m^3/s");
+  v.field("n_unknowns", f.n_unknowns, "1");
+  v.field("n_isolated_cells", f.n_isolated_cells, "1");
+  v.field("isolated_void_volume", f.isolated_void_volume, "m^3");
+  v.field("net_inflow", f.net_inflow, "m^3/s");
+  v.field("volume_rate", f.volume_rate, "m^3/s");
+  v.field("storage_rate", f.storage_rate, "m^3/s");
+  v.field("isolated_volume_rate", f.isolated_volume_rate, "m^3/s");
+  v.field("mass_balance_error", f.mass_balance_error, "1");
+  v.field("refactorised", f.refactorised, "1");
+}
 
 /// Assembles and solves the pressure problem on one mesh, for as many conditions and steps as
 /// needed.

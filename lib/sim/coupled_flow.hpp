@@ -108,6 +108,42 @@ struct CoupledFlowState {
   std::int64_t pending_swap_step = 0;
 };
 
+/// The counters (the times are measured anew after a restart).
+template <class Self, class V>
+  requires state::Of<Self, CouplingTimes>
+void describe(Self& c, V& v) {
+  v.field("steps", c.steps, "1");
+  v.field("solves", c.solves, "1");
+  v.field("remeshes", c.remeshes, "1");
+  v.field("factorisations", c.factorisations, "1");
+}
+
+template <class Self, class V>
+  requires state::Of<Self, MeshSource>
+void describe(Self& m, V& v) {
+  v.group("box", m.box);
+  v.field("position", m.position, "m", state::Per::sphere);
+  v.field("radius", m.radius, "m", state::Per::sphere);
+  v.field("step", m.step, "1");
+  v.field("dt", m.dt, "s");
+  v.field("background", m.background, "1");
+}
+
+template <class Self, class V>
+  requires state::Of<Self, CoupledFlowState>
+void describe(Self& s, V& v) {
+  v.optional("mesh", s.mesh);
+  v.group("solution", s.solution);
+  v.field("warm_start", s.warm_start, "Pa", state::Per::any);
+  v.field("drag_rate", s.drag_rate, "1/s");
+  v.field("solve_interval", s.solve_interval, "1");
+  v.field("worst_mass_balance", s.worst_mass_balance, "1");
+  v.field("last_solve_step", s.last_solve_step, "1");
+  v.group("counts", s.counts);
+  v.optional("pending", s.pending);
+  v.field("pending_swap_step", s.pending_swap_step, "1");
+}
+
 class CoupledFlow {
  public:
   CoupledFlow(const pfv::FlowParams& flow, const CouplingParams& coupling, const linalg::SolverParams& solver);

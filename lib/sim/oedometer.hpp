@@ -63,6 +63,23 @@ struct ConsolidationRecord {
   Status status;
 };
 
+/// The record so far (for checkpoints; the worst mass balance and the status are set at the end).
+template <class Self, class V>
+  requires state::Of<Self, ConsolidationRecord>
+void describe(Self& r, V& v) {
+  using state::Per;
+  v.field("height", r.height, "m");
+  v.field("start_time", r.start_time, "s");
+  v.field("start_top", r.start_top, "m");
+  v.field("steps", r.steps, "1");
+  v.field("time", r.time, "s", Per::any);
+  v.field("settlement", r.settlement, "m", Per::any);
+  v.field("top_stress", r.top_stress, "Pa", Per::any);
+  v.field("bottom_stress", r.bottom_stress, "Pa", Per::any);
+  v.field("layer_height", r.layer_height, "m", Per::any);
+  v.field("layer_pressure", r.layer_pressure, "Pa", Per::any);
+}
+
 /// Runs the coupled engine for `params.duration` from its current state (the caller has set
 /// the load on the top wall and the flow conditions), recording every record_interval steps:
 /// start_consolidation() then continue_consolidation().

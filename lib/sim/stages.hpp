@@ -21,7 +21,6 @@
 #include "core/progress.hpp"
 #include "dem/dem_params.hpp"
 #include "dem/walls.hpp"
-#include "io/checkpoint_file.hpp"
 #include "io/metadata.hpp"
 #include "io/output_params.hpp"
 #include "linalg/spd_solver.hpp"
@@ -32,6 +31,7 @@
 #include "pfv/flow_params.hpp"
 #include "pfv/permeability.hpp"
 #include "sim/coupled_flow.hpp"
+#include "sim/run_state.hpp"
 
 #include <array>
 #include <string>
@@ -100,7 +100,7 @@ struct StageReport {
 /// Where a restarted run continues: a checkpoint that run_stages() wrote, and its path.
 struct RestartPoint {
   std::string path;
-  io::CheckpointData data;
+  RunCheckpoint data;  ///< read_run_checkpoint(path)
 };
 
 /// Runs every stage in order, writing `<dir>/<name>.h5` (+ .xdmf) with a frame per stage end

@@ -26,9 +26,9 @@ std::string class_name(H5T_class_t c) {
 
 }  // namespace
 
-void write_header(hid_t file, std::string_view format, const FileMetadata& meta) {
+void write_header(hid_t file, std::string_view format, const FileMetadata& meta, std::int64_t version) {
   set_string_attribute(file, "format", format);
-  set_int_attribute(file, "format_version", format_version);
+  set_int_attribute(file, "format_version", version);
   Handle group = create_group(file, "/metadata");
   set_string_attribute(group.get(), "kind", kind_of(format));
   set_string_attribute(group.get(), "version", meta.provenance.version);
@@ -78,9 +78,16 @@ std::string pore2field_format(hid_t file, const std::string& path) {
   const std::optional<std::int64_t> version = int_attribute(file, "format_version");
   if (!version)
     throw input_error({path}, "", "/", "no integer 'format_version' attribute at the root");
-  if (*version < 1 || *version > format_version)
+  if (*format == checkpoint_format) {
+    if (*version != checkpoint_format_version)
+      throw input_error({path}, "/@format_version", std::to_string(*version),
+                        fmt::format("this pore2field reads checkpoints of version {} only: restart with the "
+                                    "pore2field that wrote it",
+                                    checkpoint_format_version));
+  } else if (*version < 1 || *version > format_version) {
     throw input_error({path}, "/@format_version", std::to_string(*version),
                       fmt::format("this pore2field reads versions 1 to {}", format_version));
+  }
   return *format;
 }
 

@@ -23,11 +23,17 @@ inline constexpr std::string_view packing_format = "pore2field-packing";
 inline constexpr std::string_view results_format = "pore2field-results";
 /// Root `format` attribute of a checkpoint file.
 inline constexpr std::string_view checkpoint_format = "pore2field-checkpoint";
-/// Root `format_version` attribute written by this version (readers accept <= this).
+/// Root `format_version` attribute of packing and results files written by this version
+/// (readers accept <= this).
 inline constexpr std::int64_t format_version = 1;
+/// Root `format_version` of checkpoints: 2 since the layout is the state structs'
+/// descriptions (version 1 had hand-written groups and string-keyed extras); a checkpoint is
+/// read only by the version that wrote it.
+inline constexpr std::int64_t checkpoint_format_version = 2;
 
 /// Writes the root attributes and `/metadata` (kind = "packing" for packing_format, ...).
-void write_header(hid_t file, std::string_view format, const FileMetadata& meta);
+void write_header(hid_t file, std::string_view format, const FileMetadata& meta,
+                  std::int64_t version = format_version);
 /// Reads `/metadata`; fields that are absent stay empty.
 FileMetadata read_metadata(hid_t file);
 
@@ -36,7 +42,8 @@ FileMetadata read_metadata(hid_t file);
 Handle open_user_file(const std::string& path);
 
 /// The root `format` attribute. InputError naming the file when it is missing, does not start
-/// with "pore2field-", or `format_version` is missing or newer than this reader.
+/// with "pore2field-", or `format_version` is missing or newer than this reader (for
+/// checkpoints: other than checkpoint_format_version).
 std::string pore2field_format(hid_t file, const std::string& path);
 
 /// The dataset `name` of a user file (`path`, for messages), of type class `cls` (H5T_FLOAT,

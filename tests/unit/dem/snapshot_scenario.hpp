@@ -1,5 +1,5 @@
 #pragma once
-// The scenario of the snapshot and checkpoint tests (tests/unit/dem/test_engine_snapshot.cpp,
+// The scenario of the snapshot and checkpoint tests (tests/unit/dem/test_engine_state.cpp,
 // tests/unit/io/test_checkpoint_file.cpp): every piece of engine state matters in it.
 #include "dem/engine.hpp"
 #include "particles/loose_cloud.hpp"

@@ -31,20 +31,57 @@ io::FileMetadata checkpoint_metadata() {
   return m;
 }
 
-/// Extras with awkward values: -0, a subnormal, NaN with payload, infinities, extreme integers,
-/// an empty column, UTF-8 text with newlines.
-io::CheckpointExtras awkward_extras() {
-  io::CheckpointExtras x;
-  x.reals["next_output_time"] = {0.125};
-  x.reals["awkward"] = {-0.0, std::numeric_limits<double>::denorm_min(), std::bit_cast<double>(0x7ff8000000000123ull),
-                        std::numeric_limits<double>::infinity(), -1e308};
-  x.reals["empty"] = {};
-  x.integers["output_counter"] = {17};
-  x.integers["rng_state"] = {std::numeric_limits<std::int64_t>::min(), -1, 0, std::numeric_limits<std::int64_t>::max()};
-  x.strings["stage"] = "drained triaxial, étape 2\nline two";
-  x.strings["empty"] = "";
-  return x;
+/// A loop state with awkward values: -0, a subnormal, NaN with payload, infinities, extreme
+/// integers, an empty column, UTF-8 text with newlines, an empty string, a table, optional
+/// parts present and absent.
+struct Inner {
+  Real value = 0.0;
+  std::vector<std::uint8_t> flags;
+};
+
+template <class Self, class V>
+  requires state::Of<Self, Inner>
+void describe(Self& s, V& v) {
+  v.field("value", s.value, "Pa");
+  v.field("flags", s.flags, "1", state::Per::any);
 }
+
+struct AwkwardRun {
+  Real next_output_time = 0.125;
+  std::vector<Real> awkward{-0.0, std::numeric_limits<double>::denorm_min(),
+                            std::bit_cast<double>(0x7ff8000000000123ull), std::numeric_limits<double>::infinity(),
+                            -1e308};
+  std::vector<Real> empty;
+  std::int64_t output_counter = 17;
+  std::vector<std::int64_t> rng_state{std::numeric_limits<std::int64_t>::min(), -1, 0,
+                                      std::numeric_limits<std::int64_t>::max()};
+  std::string stage = "drained triaxial, étape 2\nline two";
+  std::string empty_text;
+  std::vector<std::vector<Real>> table{{1.0, -0.0}, {3.0, 4.5}, {5.0, 6.0}};
+  std::optional<Inner> present = Inner{-2.5, {0, 1, 255}};
+  std::optional<Inner> absent;
+};
+
+template <class Self, class V>
+  requires state::Of<Self, AwkwardRun>
+void describe(Self& s, V& v) {
+  v.field("next_output_time", s.next_output_time, "s");
+  v.field("awkward", s.awkward, "1", state::Per::any);
+  v.field("empty", s.empty, "m", state::Per::any);
+  v.field("output_counter", s.output_counter, "1");
+  v.field("rng_state", s.rng_state, "1", state::Per::any);
+  v.field("stage", s.stage, "1");
+  v.field("empty_text", s.empty_text, "1");
+  v.field("table", s.table, "Pa", state::Per::any);
+  v.optional("present", s.present);
+  v.optional("absent", s.absent);
+}
+
+/// A loop without state of its own.
+struct NoRun {};
+template <class Self, class V>
+  requires state::Of<Self, NoRun>
+void describe(Self&, V&) {}
 
 bool same_reals(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) return false;
@@ -67,7 +104,7 @@ std::string written(const TempDir& dir, const std::string& name = "c.h5") {
   dem::DemEngine e = snapshot_scenario(1);
   advance(e, 100);
   const std::string path = dir.file(name);
-  io::write_checkpoint(path, e.snapshot(), awkward_extras(), checkpoint_metadata());
+  io::write_checkpoint(path, e.snapshot(), AwkwardRun{}, checkpoint_metadata());
   return path;
 }
 
@@ -106,13 +143,13 @@ TEST_CASE("io: a run checkpointed to a file, read back and restored continues bi
 
   std::optional<dem::DemEngine> first = snapshot_scenario(2);
   advance(*first, half_run);
-  const dem::EngineSnapshot written_snapshot = first->snapshot();
-  io::write_checkpoint(path, written_snapshot, awkward_extras(), checkpoint_metadata());
+  const dem::EngineState written_snapshot = first->snapshot();
+  io::write_checkpoint(path, written_snapshot, AwkwardRun{}, checkpoint_metadata());
   first.reset();
 
-  io::CheckpointData data = io::read_checkpoint(path);
-  CHECK(dem::first_difference(data.snapshot, written_snapshot) == "");
-  dem::DemEngine resumed = dem::DemEngine::restore(std::move(data.snapshot));
+  io::Checkpoint<AwkwardRun> data = io::read_checkpoint<AwkwardRun>(path);
+  CHECK(dem::first_difference(data.engine, written_snapshot) == "");
+  dem::DemEngine resumed = dem::DemEngine::restore(std::move(data.engine));
   advance(resumed, half_run);
 
   bool positions = true, velocities = true, spins = true;
@@ -131,20 +168,35 @@ TEST_CASE("io: a run checkpointed to a file, read back and restored continues bi
   CHECK(dem::first_difference(whole.snapshot(), resumed.snapshot()) == "");
 }
 
-TEST_CASE("io: checkpoint extras and metadata are read back exactly", "[io]") {
+TEST_CASE("io: the loop's state and the metadata are read back exactly", "[io]") {
   TempDir dir;
-  const io::CheckpointData data = io::read_checkpoint(written(dir));
-  const io::CheckpointExtras x = awkward_extras();
-  REQUIRE(data.extras.reals.size() == x.reals.size());
-  for (const auto& [name, values] : x.reals) {
-    INFO(name);
-    CHECK(same_reals(data.extras.reals.at(name), values));
-  }
-  CHECK(data.extras.integers == x.integers);
-  CHECK(data.extras.strings == x.strings);
+  const io::Checkpoint<AwkwardRun> data = io::read_checkpoint<AwkwardRun>(written(dir));
+  CHECK(state::first_difference(data.run, AwkwardRun{}) == "");
+  CHECK(data.run.stage == AwkwardRun{}.stage);
+  REQUIRE(data.run.present);
+  CHECK(data.run.present->flags == std::vector<std::uint8_t>{0, 1, 255});
+  CHECK(!data.run.absent);
+  CHECK(same_reals(data.run.awkward, AwkwardRun{}.awkward));
   CHECK(data.metadata.kind == "checkpoint");
   CHECK(data.metadata.provenance.git_commit == "c0ffee");
   CHECK(data.metadata.resolved_config == checkpoint_metadata().resolved_config);
+}
+
+TEST_CASE("state: first_difference names the first leaf that differs, optional parts included", "[io]") {
+  AwkwardRun a, b;
+  CHECK(state::first_difference(a, b) == "");
+  b.table[2][1] = 6.5;
+  CHECK(state::first_difference(a, b) == "table[2][1]");
+  b = a;
+  b.awkward[0] = 0.0;  // +0 against -0: different bits
+  CHECK(state::first_difference(a, b) == "awkward[0]");
+  b = a;
+  b.present->flags.push_back(3);
+  CHECK(state::first_difference(a, b) == "present.flags (size 3 vs 4)");
+  b = a;
+  b.absent = Inner{};
+  CHECK(state::first_difference(a, b) == "absent (present in one only)");
+  CHECK(state::first_difference(b, a) == "absent (present in one only)");
 }
 
 TEST_CASE("io: a checkpoint of one sphere without any contact slot round-trips", "[io]") {
@@ -159,12 +211,11 @@ TEST_CASE("io: a checkpoint of one sphere without any contact slot round-trips",
   advance(e, 10);
   REQUIRE(e.contacts().size() == 0);
   REQUIRE(e.wall_contacts().size() == 0);
-  io::write_checkpoint(dir.file("one.h5"), e.snapshot(), {}, {});
-  io::CheckpointData data = io::read_checkpoint(dir.file("one.h5"));
-  CHECK(dem::first_difference(data.snapshot, e.snapshot()) == "");
-  CHECK(data.snapshot.spheres.next_id() == 42);
-  CHECK(data.extras.reals.empty());
-  dem::DemEngine resumed = dem::DemEngine::restore(std::move(data.snapshot));
+  io::write_checkpoint(dir.file("one.h5"), e.snapshot(), NoRun{}, {});
+  io::Checkpoint<NoRun> data = io::read_checkpoint<NoRun>(dir.file("one.h5"));
+  CHECK(dem::first_difference(data.engine, e.snapshot()) == "");
+  CHECK(data.engine.spheres.next_id() == 42);
+  dem::DemEngine resumed = dem::DemEngine::restore(std::move(data.engine));
   advance(resumed, 10);
   advance(e, 10);
   CHECK(dem::first_difference(resumed.snapshot(), e.snapshot()) == "");
@@ -175,18 +226,23 @@ TEST_CASE("io: a checkpoint file has the documented layout, every dataset with u
   const std::string path = written(dir);
   H5File f(path);
   CHECK(f.string_attribute("/", "format") == "pore2field-checkpoint");
-  CHECK(f.double_attribute("/", "format_version") == 1.0);
+  CHECK(f.double_attribute("/", "format_version") == 2.0);
   CHECK(f.string_attribute("/metadata", "kind") == "checkpoint");
   CHECK(f.shape("/spheres/position") == std::vector<hsize_t>{300, 3});
   CHECK(f.shape("/spheres/next_id") == std::vector<hsize_t>{});
   CHECK(f.shape("/pairs/first_start") == std::vector<hsize_t>{301});
-  CHECK(f.shape("/wall_params/mode") == std::vector<hsize_t>{6});
-  CHECK(f.shape("/extras/reals/awkward") == std::vector<hsize_t>{5});
-  CHECK(f.shape("/extras/strings/stage") == std::vector<hsize_t>{});
+  CHECK(f.shape("/wall_params/z_max/mode") == std::vector<hsize_t>{});
+  CHECK(f.shape("/walls/box/lo") == std::vector<hsize_t>{3});
+  CHECK(f.shape("/walls/force") == std::vector<hsize_t>{6});
+  CHECK(f.shape("/run/awkward") == std::vector<hsize_t>{5});
+  CHECK(f.shape("/run/table") == std::vector<hsize_t>{3, 2});
+  CHECK(f.shape("/run/present/flags") == std::vector<hsize_t>{3});
+  CHECK(!f.shape("/run/absent/flags"));
+  CHECK(f.shape("/run/stage") == std::vector<hsize_t>{});
   CHECK(f.string_attribute("/spheres/angular_velocity", "units") == "rad/s");
   CHECK(f.string_attribute("/spheres/inertia", "units") == "kg*m^2");
   CHECK(f.string_attribute("/energy/work_in", "units") == "J");
-  CHECK(f.string_attribute("/extras/integers/rng_state", "units") == "unspecified");
+  CHECK(f.string_attribute("/run/present/value", "units") == "Pa");
   std::size_t n_datasets = 0;
   CHECK(datasets_without_units(path, n_datasets).empty());
   CHECK(n_datasets > 80);
@@ -196,27 +252,28 @@ TEST_CASE("io: describe_file summarises a checkpoint", "[io]") {
   TempDir dir;
   const std::string text = io::describe_file(written(dir));
   INFO(text);
-  CHECK(text.find("kind:       checkpoint (format pore2field-checkpoint, version 1)") != std::string::npos);
+  CHECK(text.find("kind:       checkpoint (format pore2field-checkpoint, version 2)") != std::string::npos);
   CHECK(text.find("spheres:    300\n") != std::string::npos);
   CHECK(text.find("step:       100 (time ") != std::string::npos);
   CHECK(text.find("sphere-sphere slots") != std::string::npos);
-  CHECK(text.find("extras:     reals/awkward, reals/empty, reals/next_output_time, integers/output_counter") !=
-        std::string::npos);
+  CHECK(text.find("run:        absent") == std::string::npos);
+  CHECK(text.find("run:        awkward, empty, empty_text, next_output_time, output_counter, present, rng_state, "
+                  "stage, table\n") != std::string::npos);
   CHECK(text.find("    shear  (") != std::string::npos);
 }
 
 TEST_CASE("io: reading a file that is not a checkpoint names the file and the rule", "[io]") {
   TempDir dir;
-  CHECK(input_error_of([&] { io::read_checkpoint(dir.file("none.h5")); }) ==
+  CHECK(input_error_of([&] { io::read_checkpoint<NoRun>(dir.file("none.h5")); }) ==
         "'" + dir.file("none.h5") + "' (no such file)");
   io::test::write_foreign_hdf5(dir.file("foreign.h5"));
-  CHECK(input_error_of([&] { io::read_checkpoint(dir.file("foreign.h5")); }) ==
+  CHECK(input_error_of([&] { io::read_checkpoint<NoRun>(dir.file("foreign.h5")); }) ==
         dir.file("foreign.h5") + ": '/' (no 'format' attribute at the root: not a pore2field file)");
   particles::Packing p;
   p.box.hi = Vec3(1, 1, 1);
   p.spheres.add(Vec3(0.5, 0.5, 0.5), 0.1);
   io::write_packing(dir.file("p.h5"), p, {});
-  CHECK(input_error_of([&] { io::read_checkpoint(dir.file("p.h5")); }) ==
+  CHECK(input_error_of([&] { io::read_checkpoint<NoRun>(dir.file("p.h5")); }) ==
         dir.file("p.h5") + ": /@format = pore2field-packing (must be \"pore2field-checkpoint\")");
 }
 
@@ -230,51 +287,82 @@ TEST_CASE("io: reading a checkpoint checks datasets, shapes, indices and the sna
       H5File f(path, true);
       corrupt(f);
     }
-    return input_error_of([&] { io::read_checkpoint(path); });
+    return input_error_of([&] { io::read_checkpoint<AwkwardRun>(path); });
   };
   const std::string p = path + ": ";
   CHECK(corrupt_and_read([](H5File& f) { f.remove("/pairs/shear"); }) == p + "'/pairs/shear' (missing dataset)");
-  CHECK(corrupt_and_read([](H5File& f) { f.remove("/energy"); }) == p + "'/energy/initial' (missing dataset)");
-  CHECK(corrupt_and_read([](H5File& f) { f.replace("/spheres/radius", {2}, {0.1, 0.1}); }) ==
-        p + "/spheres/radius = shape (2) (must have shape (300), one per sphere of /spheres/id)");
-  CHECK(corrupt_and_read([](H5File& f) { f.replace("/state/time", {1}, {0.0}); }) ==
-        p + "/state/time = shape (1) (must have shape scalar)");
-  CHECK(corrupt_and_read([](H5File& f) { f.replace("/state/step_count", {}, {100.0}); }) ==
-        p + "/state/step_count = floating-point data (must be an integer dataset)");
+  CHECK(corrupt_and_read([](H5File& f) { f.remove("/energy"); }) == p + "'/energy' (missing group)");
+  CHECK(corrupt_and_read([](H5File& f) {
+          f.replace("/spheres/radius", {2}, {0.1, 0.1});
+          f.set_string_attribute("/spheres/radius", "units", "m");
+        }) == p + "spheres.radius = 2 values (must have 300, one per sphere)");
+  CHECK(corrupt_and_read([](H5File& f) { f.set_string_attribute("/spheres/radius", "units", "mm"); }) ==
+        p + "/spheres/radius@units = mm (must be \"m\")");
+  CHECK(corrupt_and_read([](H5File& f) { f.replace("/stepping/time", {1}, {0.0}); }) ==
+        p + "/stepping/time = shape (1) (must be a scalar)");
+  CHECK(corrupt_and_read([](H5File& f) { f.replace("/stepping/step_count", {}, {100.0}); }) ==
+        p + "/stepping/step_count = floating-point data (must be an integer dataset)");
+  CHECK(corrupt_and_read([](H5File& f) { f.remove("/run/present/value"); }) ==
+        p + "'/run/present/value' (missing dataset)");
   const std::size_t m = H5File(path).shape("/pairs/first")->at(0);
   REQUIRE(m > 10);
+  CHECK_THAT(corrupt_and_read([&](H5File& f) {
+               std::vector<std::int64_t> first(m, 0);
+               first[0] = 300;
+               f.overwrite("/pairs/first", first);
+             }),
+             Catch::StartsWith(p + "pairs (first, second)[0] = (300, ") &&
+                 Catch::EndsWith("(must satisfy 0 <= first < second < 300 spheres)"));
   CHECK(corrupt_and_read([&](H5File& f) {
           std::vector<std::int64_t> first(m, 0);
-          first[3] = 300;
+          first[3] = std::int64_t{1} << 40;
           f.overwrite("/pairs/first", first);
-        }) == p + "/pairs/first[3] = 300 (must be in [0, 299])");
+        }) == p + "/pairs/first[3] = 1099511627776 (must be in [-2147483648, 2147483647])");
   CHECK(corrupt_and_read([&](H5File& f) {
           std::vector<std::int64_t> by_second(m);
           for (std::size_t k = 0; k < m; ++k) by_second[k] = static_cast<std::int64_t>(k);
           f.overwrite("/pairs/by_second", by_second);
         }).rfind(p + "pairs.by_second[", 0) == 0);
-  CHECK(corrupt_and_read([](H5File& f) { f.overwrite("/wall_params/mode", std::vector<std::int64_t>(6, 3)); }) ==
-        p + "/wall_params/mode[0] = 3 (must be in [0, 2])");
-  CHECK(corrupt_and_read([](H5File& f) { f.overwrite("/spheres/next_id", std::vector<std::int64_t>{5}); })
-            .rfind(p + "/spheres/next_id = 5 (must be in [", 0) == 0);
+  CHECK(corrupt_and_read([](H5File& f) { f.replace("/wall_params/x_min/mode", {}, {2.0}); }) ==
+        p + "/wall_params/x_min/mode = floating-point data (must be a string dataset)");
+  CHECK_THAT(corrupt_and_read([](H5File& f) { f.overwrite("/spheres/next_id", std::vector<std::int64_t>{5}); }),
+             Catch::StartsWith(p + "spheres.id[") && Catch::Contains("(must be in [0, spheres.next_id = 5))"));
   CHECK(corrupt_and_read([](H5File& f) { f.overwrite("/params/damping", std::vector<double>{1.5}); }) ==
         p + "dem.damping = 1.5 (must be in [0, 1))");
-  CHECK(corrupt_and_read([](H5File& f) { f.overwrite("/state/time_step", std::vector<double>{-1.0}); }) ==
-        p + "time_step = -1 (must be finite and > 0)");
+  CHECK(corrupt_and_read([](H5File& f) { f.overwrite("/stepping/time_step", std::vector<double>{-1.0}); }) ==
+        p + "stepping.time_step = -1 (must be finite and > 0)");
+  CHECK(corrupt_and_read([](H5File& f) { f.overwrite("/verlet/needs_rebuild", std::vector<std::int64_t>{2}); }) ==
+        p + "/verlet/needs_rebuild = 2 (must be in [0, 1])");
 }
 
-TEST_CASE("io: a checkpoint with bad extras or an inconsistent snapshot is not written", "[io]") {
+TEST_CASE("io: a checkpoint of an earlier layout is refused, naming the version", "[io]") {
+  TempDir dir;
+  const std::string path = written(dir);
+  // format_version is an int64 attribute: rewrite it through HDF5 directly.
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  REQUIRE(file >= 0);
+  const hid_t attr = H5Aopen(file, "format_version", H5P_DEFAULT);
+  const std::int64_t one = 1;
+  REQUIRE(H5Awrite(attr, H5T_NATIVE_INT64, &one) >= 0);
+  H5Aclose(attr);
+  H5Fclose(file);
+  CHECK(input_error_of([&] { io::read_checkpoint<AwkwardRun>(path); }) ==
+        path + ": /@format_version = 1 (this pore2field reads checkpoints of version 2 only: restart with the "
+               "pore2field that wrote it)");
+}
+
+TEST_CASE("io: a checkpoint whose state breaks a rule is not written", "[io]") {
   TempDir dir;
   dem::DemEngine e = snapshot_scenario(1);
-  io::CheckpointExtras x;
-  x.reals["a/b"] = {1.0};
+  AwkwardRun x;
+  x.stage = std::string("a\0b", 3);
   CHECK_THROWS_AS(io::write_checkpoint(dir.file("c.h5"), e.snapshot(), x, {}), RunError);
   x = {};
-  x.strings["s"] = std::string("a\0b", 3);
+  x.table[1].push_back(1.0);  // a ragged table
   CHECK_THROWS_AS(io::write_checkpoint(dir.file("c.h5"), e.snapshot(), x, {}), RunError);
-  dem::EngineSnapshot s = e.snapshot();
+  dem::EngineState s = e.snapshot();
   s.pairs.shear.pop_back();
-  CHECK_THAT(input_error_of([&] { io::write_checkpoint(dir.file("c.h5"), s, {}, {}); }),
+  CHECK_THAT(input_error_of([&] { io::write_checkpoint(dir.file("c.h5"), s, NoRun{}, {}); }),
              Catch::StartsWith(dir.file("c.h5") + ": pairs.shear"));
   CHECK(dir.listing().empty());
 }

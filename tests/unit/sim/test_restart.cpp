@@ -123,10 +123,12 @@ void check_restart(sim::RunSettings in, const std::string& last_stage, std::vect
     in.output.checkpoint_interval = interval;
     Outcome whole = run(in, "run", last_stage);
     if (!std::filesystem::exists(checkpoint)) continue;
-    sim::RestartPoint point{checkpoint, io::read_checkpoint(checkpoint)};
-    if (point.data.extras.strings.at("stage") != last_stage || point.data.snapshot.step_count <= 0) continue;
+    sim::RestartPoint point{checkpoint, sim::read_run_checkpoint(checkpoint)};
+    const std::int64_t step = point.data.engine.stepping.step_count;
+    if (point.data.run.stage != last_stage || step <= 0) continue;
     if (between_solves) {  // the checkpoint's step must hold the forces of an earlier solve
-      const std::int64_t since = point.data.snapshot.step_count - point.data.extras.integers.at("coupling.last_solve_step")[0];
+      REQUIRE(point.data.run.coupling);
+      const std::int64_t since = step - point.data.run.coupling->last_solve_step;
       if (since <= 0 || since >= in.coupling.solve_interval) continue;
     }
     found = std::move(whole);
@@ -137,10 +139,11 @@ void check_restart(sim::RunSettings in, const std::string& last_stage, std::vect
   REQUIRE(found.has_value());
   const Outcome& whole = *found;
   if (remesh_pending) {  // a background remesh is in flight at the checkpoint
-    const std::vector<std::int64_t>& p = restart->data.extras.integers.at("coupling.pending");
-    REQUIRE(p.at(0) == 1);
-    CHECK(p.at(1) < restart->data.snapshot.step_count);
-    CHECK(p.at(2) > restart->data.snapshot.step_count);
+    const sim::CoupledFlowState& c = restart->data.run.coupling.value();
+    const std::int64_t step = restart->data.engine.stepping.step_count;
+    REQUIRE(c.pending);
+    CHECK(c.pending->step < step);
+    CHECK(c.pending_swap_step > step);
   }
   const Outcome resumed = run(in, "run_restart", last_stage, &*restart);
   REQUIRE(resumed.reports.size() == 1);  // the earlier stages are not repeated
@@ -212,7 +215,7 @@ TEST_CASE("restart: a checkpoint of another scenario is refused, naming the file
   in.output.checkpoint_interval = 100;
   run(in, "run", "");
   const std::string checkpoint = dir.file("run_checkpoint.h5");
-  const sim::RestartPoint restart{checkpoint, io::read_checkpoint(checkpoint)};
+  const sim::RestartPoint restart{checkpoint, sim::read_run_checkpoint(checkpoint)};
   in.stages[1].name = "compress";
   try {
     run(in, "again", "", &restart);

@@ -1,6 +1,6 @@
 // Engine snapshots: a run interrupted by snapshot -> destroy -> restore continues bit for bit.
 #include "dem/engine.hpp"
-#include "dem/engine_snapshot.hpp"
+#include "dem/engine_state.hpp"
 #include "snapshot_scenario.hpp"
 
 #include "core/error.hpp"
@@ -81,7 +81,7 @@ TEST_CASE("dem: a run snapshotted, destroyed and restored continues bit-identica
     advance(*first, half_run);
     require_history(*first);
     const std::int64_t rebuilds_at_snapshot = first->n_rebuilds();
-    EngineSnapshot snapshot = first->snapshot();
+    EngineState snapshot = first->snapshot();
     first.reset();
     DemEngine resumed = DemEngine::restore(std::move(snapshot));
     advance(resumed, half_run);
@@ -95,7 +95,7 @@ TEST_CASE("dem: a run snapshotted, destroyed and restored continues bit-identica
 TEST_CASE("dem: restoring a snapshot gives back the same snapshot", "[dem]") {
   DemEngine e = snapshot_scenario(1);
   advance(e, 200);
-  const EngineSnapshot s = e.snapshot();
+  const EngineState s = e.snapshot();
   const DemEngine restored = DemEngine::restore(s);
   CHECK(first_difference(restored.snapshot(), s) == "");
   CHECK(restored.n_contacts() == e.n_contacts());
@@ -108,11 +108,11 @@ TEST_CASE("dem: a snapshot restored with another thread count continues on the s
   advance(whole, 600);
   DemEngine first = snapshot_scenario(1);
   advance(first, 300);
-  EngineSnapshot s = first.snapshot();
+  EngineState s = first.snapshot();
   s.params.threads = 2;
   DemEngine resumed = DemEngine::restore(std::move(s));
   advance(resumed, 300);
-  EngineSnapshot a = whole.snapshot(), b = resumed.snapshot();
+  EngineState a = whole.snapshot(), b = resumed.snapshot();
   CHECK(b.params.threads == 2);
   b.params.threads = 1;
   // The energy sums of the stability checks are OpenMP reductions, rounded differently for
@@ -126,8 +126,8 @@ TEST_CASE("dem: a snapshot restored with another thread count continues on the s
 TEST_CASE("dem: first_difference names the first field that differs, bit for bit", "[dem]") {
   DemEngine e = snapshot_scenario(1);
   advance(e, 100);
-  const EngineSnapshot s = e.snapshot();
-  EngineSnapshot t = s;
+  const EngineState s = e.snapshot();
+  EngineState t = s;
   CHECK(first_difference(s, t) == "");
   REQUIRE(t.pairs.size() > 3);
   t.pairs.shear[3].x() = std::nextafter(t.pairs.shear[3].x(), 1.0);
@@ -149,9 +149,9 @@ TEST_CASE("dem: first_difference names the first field that differs, bit for bit
 TEST_CASE("dem: restoring an inconsistent snapshot is an input error naming the field", "[dem]") {
   DemEngine e = snapshot_scenario(1);
   advance(e, 100);
-  const EngineSnapshot s = e.snapshot();
+  const EngineState s = e.snapshot();
   REQUIRE(s.pairs.size() > 3);
-  EngineSnapshot t = s;
+  EngineState t = s;
   t.pairs.by_second[0] = t.pairs.by_second[1];
   CHECK_THROWS_WITH(DemEngine::restore(t), Catch::Contains("pairs.by_second[0]") && Catch::Contains("as the slots define"));
   t = s;
@@ -174,8 +174,8 @@ TEST_CASE("dem: restoring an inconsistent snapshot is an input error naming the 
   t.spheres.id[1] = t.spheres.id[0];
   CHECK_THROWS_WITH(DemEngine::restore(t), Catch::Contains("spheres.id") && Catch::Contains("unique"));
   t = s;
-  t.time_step = 0.0;
-  CHECK_THROWS_WITH(DemEngine::restore(t), Catch::Contains("time_step = 0"));
+  t.stepping.time_step = 0.0;
+  CHECK_THROWS_WITH(DemEngine::restore(t), Catch::Contains("stepping.time_step = 0"));
   t = s;
   t.params.damping = 2.0;
   CHECK_THROWS_WITH(DemEngine::restore(t), Catch::Contains("dem.damping"));

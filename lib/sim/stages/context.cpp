@@ -1,0 +1,69 @@
+// The stage functions' shared parts: the sample, the checkpoints, the engine of a stage.
+#include "sim/stages/context.hpp"
+
+#include "core/box_faces.hpp"
+#include "core/timer.hpp"
+#include "sim/pore_frame.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+namespace p2f::sim::stage {
+
+particles::Packing Sample::current() const {
+  if (!engine) return packing;
+  particles::Packing p = packing;
+  p.box = engine->walls().box;
+  p.spheres = engine->particles();
+  return p;
+}
+
+RunState Checkpointer::begin() const {
+  RunState r;
+  r.stage_index = static_cast<std::int64_t>(stage_index);
+  r.stage = stage_name;
+  return r;
+}
+
+void Checkpointer::write(const dem::DemEngine& e, const RunState& run) const {
+  Stopwatch clock;
+  io::write_checkpoint(path, e.snapshot(), run, *metadata);
+  spdlog::info("checkpoint at step {} (t = {:.6g} s): {} ({:.2f} s)", e.step_count(), e.time(), path, clock.seconds());
+}
+
+dem::DemEngine& Context::engine() {
+  if (resume) return *sample.engine;
+  if (!sample.engine) sample.engine.emplace(sample.packing.spheres, sample.packing.box, settings.material, settings.dem,
+                                            stage.walls);
+  else sample.engine->wall_params() = stage.walls;
+  return *sample.engine;
+}
+
+std::string Context::output_path(const std::string& suffix) const { return stage::output_path(settings.output, suffix); }
+
+std::string output_path(const io::OutputParams& out, const std::string& suffix) {
+  return (std::filesystem::path(out.directory) / (out.name + suffix)).string();
+}
+
+void Context::missing(const char* name) const {
+  throw InputError(fmt::format("{}: /run/{} (missing: not a checkpoint of this stage, or written by another version)",
+                               resume_file, name));
+}
+
+std::string wall_line(const dem::DemEngine& e) {
+  const dem::WallState& w = e.walls();
+  return fmt::format("wall stresses x {:.4g} / {:.4g}, y {:.4g} / {:.4g}, z {:.4g} / {:.4g} Pa", w.stress(x_min),
+                     w.stress(x_max), w.stress(y_min), w.stress(y_max), w.stress(z_min), w.stress(z_max));
+}
+
+void write_coupled_frame(io::ResultsWriter& out, const dem::DemEngine& e, const CoupledFlow& flow) {
+  io::PoreFrame pores = pore_mesh_frame(flow.mesh(), e.particles());
+  pores.cell_fields.push_back({"pressure", "Pa", flow.solution().cell_pressure, {}});
+  pores.cell_fields.push_back({"void_volume", "m^3", flow.geometry().void_volume, {}});
+  const particles::ParticleSet& sp = e.particles();
+  out.write_frame(e.time(), e.step_count(), sp, {{"fluid_force", "N", {}, sp.external_force}}, &pores);
+}
+
+}  // namespace p2f::sim::stage
