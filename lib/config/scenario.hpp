@@ -14,11 +14,11 @@
 #include "core/error.hpp"
 #include "dem/dem_params.hpp"
 #include "io/output_params.hpp"
-#include "packing/packer.hpp"
+#include "packing/pack_params.hpp"
 #include "particles/material.hpp"
 #include "particles/loose_cloud.hpp"
 #include "particles/psd.hpp"
-#include "sim/stages.hpp"
+#include "sim/run_settings.hpp"
 
 #include <string>
 #include <vector>

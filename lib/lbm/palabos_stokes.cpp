@@ -385,9 +385,11 @@ int world_size() {
 
 std::string palabos_summary() { return "Palabos 1.5 (MPI, D3Q19, TRT Stokes)"; }
 
-StokesResult solve_stokes(const VoxelGrid& grid, const StokesParams& p) {
-  start_parallel_runtime();
-  Stopwatch clock;
+namespace {
+
+using Lattice = plb::MultiBlockLattice3D<T, P2F_DESCRIPTOR>;
+
+void check_params(const VoxelGrid& grid, const StokesParams& p) {
   if (p.axis < 0 || p.axis > 2) throw InputError(fmt::format("lbm: flow axis {} is not 0, 1 or 2", p.axis));
   if (p.faces[p.axis] != Face::flow && p.faces[p.axis] != Face::periodic)
     throw InputError("lbm: the faces of the flow axis must be pressure faces or periodic");
@@ -397,46 +399,43 @@ StokesResult solve_stokes(const VoxelGrid& grid, const StokesParams& p) {
   if (!(p.tau > 0.5)) throw InputError(fmt::format("lbm: tau {} must exceed 1/2", p.tau));
   if (!(p.magic > 0)) throw InputError(fmt::format("lbm: the TRT parameter {} must be > 0", p.magic));
   if (static_cast<std::int64_t>(grid.solid.size()) != grid.size()) throw RunError("lbm: grid not voxelised");
+}
 
-  Layout L;
-  L.flow_axis = p.axis;
-  L.faces = p.faces;
-  for (int a = 0; a < 3; ++a) {
-    L.n[a] = grid.n[a];
-    L.ghost[a] = p.faces[a] != Face::periodic;
-  }
+/// The lattice of `grid` with its dynamics, solids, ghost layers and face processors, at rest.
+std::unique_ptr<Lattice> build_lattice(const VoxelGrid& grid, const StokesParams& p, const Layout& L) {
   const T omega_plus = 1 / p.tau;
   const T lambda_plus = p.tau - 0.5;
   const T omega_minus = 1 / (0.5 + p.magic / lambda_plus);
   plb::Array<T, 3> force(0, 0, 0);
   force[p.axis] = p.force;
-
-  plb::MultiBlockLattice3D<T, P2F_DESCRIPTOR> lattice(L.lattice_size(0), L.lattice_size(1), L.lattice_size(2),
-                                                      new StokesTrt(omega_plus, omega_minus, force));
-  for (int a = 0; a < 3; ++a) lattice.periodicity().toggle(a, !L.ghost[a]);
+  auto lattice = std::make_unique<Lattice>(L.lattice_size(0), L.lattice_size(1), L.lattice_size(2),
+                                           new StokesTrt(omega_plus, omega_minus, force));
+  for (int a = 0; a < 3; ++a) lattice->periodicity().toggle(a, !L.ghost[a]);
   // Ghost layers: no dynamics (overwritten through MirrorFaces) or no-slip bounce-back walls;
   // the no-slip slabs come second, so they own the edges they share with the others.
   for (const bool no_slip : {false, true})
     for (int a = 0; a < 3; ++a) {
       if (!L.ghost[a] || (p.faces[a] == Face::no_slip) != no_slip) continue;
       for (plb::plint index : {plb::plint(0), L.lattice_size(a) - 1}) {
-        plb::Box3D slab = slice(lattice.getBoundingBox(), a, index);
-        if (no_slip) plb::defineDynamics(lattice, slab, new plb::BounceBack<T, P2F_DESCRIPTOR>(1.));
-        else plb::defineDynamics(lattice, slab, new plb::NoDynamics<T, P2F_DESCRIPTOR>(1.));
+        plb::Box3D slab = slice(lattice->getBoundingBox(), a, index);
+        if (no_slip) plb::defineDynamics(*lattice, slab, new plb::BounceBack<T, P2F_DESCRIPTOR>(1.));
+        else plb::defineDynamics(*lattice, slab, new plb::NoDynamics<T, P2F_DESCRIPTOR>(1.));
       }
     }
-  plb::applyProcessingFunctional(new AssignSolids(&grid, L), lattice.getBoundingBox(), lattice);
-  plb::applyProcessingFunctional(new StartAtRest, lattice.getBoundingBox(), lattice);
+  plb::applyProcessingFunctional(new AssignSolids(&grid, L), lattice->getBoundingBox(), *lattice);
+  plb::applyProcessingFunctional(new StartAtRest, lattice->getBoundingBox(), *lattice);
   for (int a = 0; a < 3; ++a) {
     if (!L.ghost[a] || (p.faces[a] != Face::slip && p.faces[a] != Face::flow)) continue;
-    plb::integrateProcessingFunctional(new MirrorFaces(L), mirror_layer(L, a, L.first(a)), lattice);
-    if (L.n[a] > 1) plb::integrateProcessingFunctional(new MirrorFaces(L), mirror_layer(L, a, L.last(a)), lattice);
+    plb::integrateProcessingFunctional(new MirrorFaces(L), mirror_layer(L, a, L.first(a)), *lattice);
+    if (L.n[a] > 1) plb::integrateProcessingFunctional(new MirrorFaces(L), mirror_layer(L, a, L.last(a)), *lattice);
   }
-  lattice.initialize();
+  lattice->initialize();
+  return lattice;
+}
 
-  StokesResult r;
-  r.ranks = world_size();
-  r.viscosity = lambda_plus / 3;
+/// Streams until two checks in a row are below the tolerances (or max_iterations), filling
+/// the fluxes, the iterations and the convergence of `r`.
+void iterate(Lattice& lattice, const VoxelGrid& grid, const StokesParams& p, const Layout& L, StokesResult& r) {
   const std::int64_t n_nodes = grid.size();
   r.check_interval = p.check_interval > 0
                          ? p.check_interval
@@ -486,25 +485,49 @@ StokesResult solve_stokes(const VoxelGrid& grid, const StokesParams& p) {
       steady_checks = 0;
     }
   }
-  r.K = r.viscosity * r.superficial_velocity / p.force;
-  if (p.keep_fields) {
-    std::vector<T> velocity(static_cast<std::size_t>(3 * n_nodes), 0.0), pressure(static_cast<std::size_t>(n_nodes), 0.0);
-    plb::applyProcessingFunctional(new CopyFields(&grid, L, &velocity, &pressure), L.interior(), lattice);
-    if (world_size() > 1) {
-      const int root = 0;
-      const bool me = world_rank() == root;
-      MPI_Reduce(me ? MPI_IN_PLACE : velocity.data(), velocity.data(), static_cast<int>(velocity.size()), MPI_DOUBLE,
-                 MPI_SUM, root, MPI_COMM_WORLD);
-      MPI_Reduce(me ? MPI_IN_PLACE : pressure.data(), pressure.data(), static_cast<int>(pressure.size()), MPI_DOUBLE,
-                 MPI_SUM, root, MPI_COMM_WORLD);
-    }
-    if (world_rank() == 0) {
-      r.velocity = std::move(velocity);
-      r.pressure = std::move(pressure);
-    }
+}
+
+/// Velocity and pressure per node of `grid`, summed over the ranks onto rank 0.
+void gather_fields(Lattice& lattice, const VoxelGrid& grid, const Layout& L, StokesResult& r) {
+  const std::int64_t n_nodes = grid.size();
+  std::vector<T> velocity(static_cast<std::size_t>(3 * n_nodes), 0.0), pressure(static_cast<std::size_t>(n_nodes), 0.0);
+  plb::applyProcessingFunctional(new CopyFields(&grid, L, &velocity, &pressure), L.interior(), lattice);
+  if (world_size() > 1) {
+    const int root = 0;
+    const bool me = world_rank() == root;
+    MPI_Reduce(me ? MPI_IN_PLACE : velocity.data(), velocity.data(), static_cast<int>(velocity.size()), MPI_DOUBLE,
+               MPI_SUM, root, MPI_COMM_WORLD);
+    MPI_Reduce(me ? MPI_IN_PLACE : pressure.data(), pressure.data(), static_cast<int>(pressure.size()), MPI_DOUBLE,
+               MPI_SUM, root, MPI_COMM_WORLD);
   }
+  if (world_rank() == 0) {
+    r.velocity = std::move(velocity);
+    r.pressure = std::move(pressure);
+  }
+}
+
+}  // namespace
+
+StokesResult solve_stokes(const VoxelGrid& grid, const StokesParams& p) {
+  start_parallel_runtime();
+  Stopwatch clock;
+  check_params(grid, p);
+  Layout L;
+  L.flow_axis = p.axis;
+  L.faces = p.faces;
+  for (int a = 0; a < 3; ++a) {
+    L.n[a] = grid.n[a];
+    L.ghost[a] = p.faces[a] != Face::periodic;
+  }
+  const std::unique_ptr<Lattice> lattice = build_lattice(grid, p, L);
+  StokesResult r;
+  r.ranks = world_size();
+  r.viscosity = (p.tau - 0.5) / 3;
+  iterate(*lattice, grid, p, L, r);
+  r.K = r.viscosity * r.superficial_velocity / p.force;
+  if (p.keep_fields) gather_fields(*lattice, grid, L, r);
   r.seconds = clock.seconds();
-  r.mlups = static_cast<double>(n_nodes) * static_cast<double>(r.iterations) / std::max(r.seconds, 1e-9) / 1e6;
+  r.mlups = static_cast<double>(grid.size()) * static_cast<double>(r.iterations) / std::max(r.seconds, 1e-9) / 1e6;
   return r;
 }
 

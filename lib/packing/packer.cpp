@@ -105,179 +105,243 @@ void PackParams::validate() const {
   if (max_steps < 1) throw input_error({}, "pack.max_steps", fmt::format("{}", max_steps), "must be >= 1");
 }
 
+namespace {
+
+/// The packer as a small state machine: growth (radii scaled every growth interval until the
+/// mean wall stress holds the target), lubrication (the friction lowered step by step, bisected
+/// after an overshoot, until the porosity is in the band), relaxation (the material's friction
+/// back, until equilibrium). One object per pack() call.
+class Packer {
+ public:
+  Packer(const particles::Packing& cloud, const particles::Material& material, const dem::DemParams& dem_params,
+         const PackParams& params, Progress* progress)
+      : cloud_(cloud), material_(material), params_(params), progress_(progress),
+        e_(cloud.spheres, cloud.box, material, dem_params), goal_(params.target_stress),
+        fast_rate_(2.0 * goal_ / material.young_modulus), mu_(std::tan(material.friction_angle)) {
+    start_porosity_ = dem::measure(e_).porosity;
+    m_ = dem::measure(e_);
+    record(result_.history, m_, stage_, mu_, growth_factor_);
+  }
+
+  PackResult run() {
+    while (step_once()) {
+    }
+    return finish();
+  }
+
+ private:
+  /// One engine step with what goes around it; false when the packing is done or failed.
+  bool step_once() {
+    if (e_.step_count() >= params_.max_steps) {
+      result_.status = {StatusCode::not_converged,
+                        fmt::format("pack: no stable packing after pack.max_steps = {} steps ({} stage, porosity "
+                                    "{:.4f}, friction {:.4g}, mean stress {:.4g} Pa, unbalanced force {:.3g})",
+                                    params_.max_steps, stage_name(stage_), m_.porosity, mu_, m_.mean_stress,
+                                    m_.unbalanced_force)};
+      return false;
+    }
+    grow();
+    const Status s = e_.step();
+    if (!s.ok()) return back_off(s);
+    const std::int64_t step = e_.step_count();
+    const bool at_history = step % params_.history_interval == 0;
+    const bool at_lubrication = stage_ == lubrication && step - stage_start_ >= params_.lubrication_interval &&
+                                (step - stage_start_) % 50 == 0;
+    if (!at_history && !at_lubrication && step % 50 != 0) return true;
+    m_ = dem::measure(e_);
+    if (at_history) record(result_.history, m_, stage_, mu_, growth_factor_);
+    const Real stress_error = std::abs(m_.mean_stress - goal_) / goal_;
+    if (!goal_reached_ && stress_error < 0.05) goal_reached_ = true;
+    if (progress_) {
+      const Real done = (start_porosity_ - m_.porosity) / std::max(start_porosity_ - params_.target_porosity, 1e-6);
+      progress_->update(static_cast<std::int64_t>(1000.0 * std::clamp(done, 0.0, 1.0)));
+    }
+    if (stage_ == growth && goal_reached_ && stress_error < 0.05 && m_.unbalanced_force < params_.max_unbalanced_force) {
+      end_growth(step);
+    } else if (at_lubrication) {
+      lubricate(step);
+    } else if (stage_ == relaxation && stress_error < 0.01 && m_.unbalanced_force < params_.max_unbalanced_force) {
+      return false;
+    }
+    return true;
+  }
+
+  /// Growth stage: a snapshot every growth_snapshot_interval steps; every stage: the growth law
+  /// (docs/MODEL.md section 2) once per growth interval.
+  void grow() {
+    if (stage_ == growth && e_.step_count() % growth_snapshot_interval == 0) {
+      saved_.push_back({e_.snapshot(), growth_factor_, goal_reached_});
+      if (saved_.size() > 2) saved_.pop_front();
+    }
+    if (e_.step_count() % params_.growth_interval != 0) return;
+    const Real sigma = mean_wall_stress(e_.walls());
+    // m_max - 1 per application, as MODEL.md states it (2e4 / E early at 10 kPa): a faster
+    // law lets coarse spheres grow into fines faster than the fines can move away.
+    const Real rate = goal_reached_ ? 0.1 * fast_rate_ : fast_rate_;
+    const Real factor = 1.0 + std::clamp((goal_ - sigma) / goal_, -1.0, 1.0) * rate;
+    e_.scale_radii(factor);
+    growth_factor_ *= factor;
+  }
+
+  /// A failed step: in growth, back to a snapshot at half the rate (true: go on); else the
+  /// packing fails (false).
+  bool back_off(const Status& s) {
+    if (stage_ == growth && result_.growth_backoffs < max_growth_backoffs && !saved_.empty()) {
+      // A sphere crushed between growing neighbours (a fine one between coarse ones, which the
+      // mean stress does not see): go back to a snapshot taken before it started and grow at
+      // half the rate from there. A packing that never fails is not changed by this.
+      const std::int64_t failed_at = e_.step_count();
+      const std::size_t back =
+          saved_.back().engine.stepping.step_count + growth_snapshot_interval / 2 <= failed_at ? saved_.size() - 1 : 0;
+      GrowthSnapshot& g = saved_[back];
+      spdlog::warn("pack: {}; growth goes back to step {} at half the rate", s.message, g.engine.stepping.step_count);
+      e_ = dem::DemEngine::restore(g.engine);
+      growth_factor_ = g.growth_factor;
+      goal_reached_ = g.goal_reached;
+      saved_.resize(back + 1);
+      truncate_history(result_.history, e_.step_count());
+      fast_rate_ *= 0.5;
+      ++result_.growth_backoffs;
+      m_ = dem::measure(e_);
+      return true;
+    }
+    const std::string backoffs =
+        result_.growth_backoffs == 0
+            ? std::string()
+            : fmt::format(" (after {} back-offs of the growth, which ran at {:g} x its rate; lower "
+                          "pack.target_stress or raise material.young_modulus)",
+                          result_.growth_backoffs, result_.growth_rate_scale());
+    result_.status = {s.code, fmt::format("pack: {} stage: {}{}", stage_name(stage_), s.message, backoffs)};
+    m_ = dem::measure(e_);
+    return false;
+  }
+
+  void end_growth(std::int64_t step) {
+    spdlog::info("pack: growth done at step {}: porosity {:.4f}, Z {:.2f}, growth factor {:.4f}", step, m_.porosity,
+                 m_.coordination, growth_factor_);
+    stage_ = m_.porosity <= params_.target_porosity + 0.5 * params_.porosity_tolerance ? relaxation : lubrication;
+    result_.friction_angle = material_.friction_angle;
+    stage_start_ = step;
+  }
+
+  /// A lubrication check: the next friction, a bisection back after an overshoot, or the end.
+  void lubricate(std::int64_t step) {
+    // The porosity is judged on a packing near equilibrium (the friction step waits, up to
+    // four intervals, for the unbalanced force to come down), so that relaxing afterwards
+    // changes it little.
+    const bool settled = m_.unbalanced_force < 2.0 * params_.max_unbalanced_force ||
+                         step - stage_start_ >= 4 * params_.lubrication_interval;
+    if (!settled) return;
+    stage_start_ = step;
+    const Real band_top = params_.target_porosity + 0.5 * params_.porosity_tolerance;
+    // Accepted: [target, target + tolerance / 2]; the relaxation then compacts by ~1e-3 at most.
+    const Real band_bottom = params_.target_porosity;
+    const bool overshot = m_.porosity < band_bottom && above_ && halvings_ < max_friction_halvings;
+    if (m_.porosity <= band_top && !overshot) {
+      // The material's friction comes back for the relaxation: it locks the structure (the
+      // porosity then hardly moves) and is the friction the sample has in later stages.
+      stage_ = relaxation;
+      result_.friction_angle = std::atan(mu_);
+      spdlog::info("pack: porosity {:.4f} reached at step {} with friction {:.4g}; relaxing", m_.porosity, step, mu_);
+      mu_ = std::tan(material_.friction_angle);
+    } else if (overshot) {
+      bisect_back(step);
+    } else if (friction_exhausted_) {
+      // Frictionless and above the band: wait while it still compacts (it may yet pass the
+      // band, and a bisection then goes back to the last packing with friction); once it
+      // stops, the result says the target is unreachable.
+      if (last_porosity_ - m_.porosity < 0.25 * params_.porosity_tolerance) stage_ = relaxation;
+    } else {
+      // Above the band: this packing is where a bisection would come back to.
+      above_ = FrictionPoint{e_.snapshot(), mu_, growth_factor_};
+      if (mu_below_ >= 0.0) {
+        ++halvings_;
+        mu_ = 0.5 * (mu_ + mu_below_);
+      } else if (mu_ < 1e-2) {
+        mu_ = 0.0;
+        result_.friction_angle = 0.0;
+        friction_exhausted_ = true;
+      } else {
+        mu_ *= params_.friction_factor;
+      }
+    }
+    e_.set_friction_angle(std::atan(mu_));
+    last_porosity_ = m_.porosity;
+  }
+
+  /// The last friction step compacted past the band (at low friction the porosity falls
+  /// steeply with it): back to the last packing above the band, and bisect the friction
+  /// between that one's and this one's.
+  void bisect_back(std::int64_t step) {
+    spdlog::info("pack: porosity {:.4f} at step {} with friction {:.4g} is below the target {}; back to step {} "
+                 "(friction {:.4g})",
+                 m_.porosity, step, mu_, params_.target_porosity, above_->engine.stepping.step_count, above_->mu);
+    mu_below_ = mu_;
+    e_ = dem::DemEngine::restore(above_->engine);
+    growth_factor_ = above_->growth_factor;
+    truncate_history(result_.history, e_.step_count());
+    stage_start_ = e_.step_count();
+    friction_exhausted_ = false;
+    ++halvings_;
+    ++result_.friction_bisections;
+    mu_ = 0.5 * (above_->mu + mu_below_);
+    m_ = dem::measure(e_);
+  }
+
+  PackResult finish() {
+    // The final state, unless the loop has just recorded this very step (a stop on a history
+    // step would otherwise give two rows of the same step).
+    const std::vector<double>& recorded = result_.history["step"];
+    if (recorded.empty() || recorded.back() != static_cast<double>(m_.step))
+      record(result_.history, m_, stage_, mu_, growth_factor_);
+    result_.final_measures = m_;
+    result_.growth_factor = growth_factor_;
+    result_.steps = e_.step_count();
+    result_.rebuilds = e_.n_rebuilds();
+    result_.packing = rescaled(e_, cloud_, growth_factor_);
+    result_.packing.target_porosity = params_.target_porosity;
+    if (result_.status.ok() && friction_exhausted_ && m_.porosity > params_.target_porosity + params_.porosity_tolerance) {
+      result_.status = {StatusCode::not_converged,
+                        fmt::format("pack: the target porosity {} is unreachable for this size distribution: "
+                                    "frictionless, the packing stops at {:.4f} (stable, mean stress {:.4g} Pa)",
+                                    params_.target_porosity, m_.porosity, m_.mean_stress)};
+    }
+    return std::move(result_);
+  }
+
+  const particles::Packing& cloud_;
+  const particles::Material& material_;
+  const PackParams& params_;
+  Progress* progress_;
+  dem::DemEngine e_;
+  PackResult result_;
+  const Real goal_;
+  Real fast_rate_;                     ///< Growth rate; halved by each back-off.
+  std::deque<GrowthSnapshot> saved_;   ///< The last two, growth_snapshot_interval steps apart.
+  Real start_porosity_ = 1.0;
+  Real mu_;                            ///< Sphere-sphere friction coefficient now.
+  Real growth_factor_ = 1.0;
+  bool goal_reached_ = false;
+  bool friction_exhausted_ = false;
+  // The last settled lubrication state above the porosity band, the friction that compacted
+  // below it (-1: none yet) and the halvings of the friction interval between the two so far
+  // (going back, and stepping on from above; result.friction_bisections counts the former).
+  std::optional<FrictionPoint> above_;
+  Real mu_below_ = -1.0;
+  int halvings_ = 0;
+  Real last_porosity_ = 1.0;  ///< At the last settled lubrication check.
+  Stage stage_ = growth;
+  std::int64_t stage_start_ = 0;
+  dem::DemMeasures m_;
+};
+
+}  // namespace
+
 PackResult pack(const particles::Packing& cloud, const particles::Material& material,
                 const dem::DemParams& dem_params, const PackParams& params, Progress* progress) {
   params.validate();
   Stopwatch clock;
-  dem::DemEngine e(cloud.spheres, cloud.box, material, dem_params);
-  PackResult result;
-  const Real goal = params.target_stress;
-  Real fast_rate = 2.0 * goal / material.young_modulus;  // halved by each back-off
-  std::deque<GrowthSnapshot> saved;  // the last two, growth_snapshot_interval steps apart
-  const Real start_porosity = dem::measure(e).porosity;
-  Real mu = std::tan(material.friction_angle);
-  Real growth_factor = 1.0;
-  bool goal_reached = false;
-  bool friction_exhausted = false;
-  // The last settled lubrication state above the porosity band, the friction that compacted
-  // below it (-1: none yet) and the halvings of the friction interval between the two so far
-  // (going back, and stepping on from above; result.friction_bisections counts the former).
-  std::optional<FrictionPoint> above;
-  Real mu_below = -1.0;
-  int halvings = 0;
-  Real last_porosity = 1.0;  // at the last settled lubrication check
-  Stage stage = growth;
-  std::int64_t stage_start = 0;
-  dem::DemMeasures m = dem::measure(e);
-  record(result.history, m, stage, mu, growth_factor);
-  while (true) {
-    if (e.step_count() >= params.max_steps) {
-      result.status = {StatusCode::not_converged,
-                       fmt::format("pack: no stable packing after pack.max_steps = {} steps ({} stage, porosity "
-                                   "{:.4f}, friction {:.4g}, mean stress {:.4g} Pa, unbalanced force {:.3g})",
-                                   params.max_steps, stage_name(stage), m.porosity, mu, m.mean_stress, m.unbalanced_force)};
-      break;
-    }
-    if (stage == growth && e.step_count() % growth_snapshot_interval == 0) {
-      saved.push_back({e.snapshot(), growth_factor, goal_reached});
-      if (saved.size() > 2) saved.pop_front();
-    }
-    if (e.step_count() % params.growth_interval == 0) {
-      // The growth law (docs/MODEL.md section 2), applied once per growth interval.
-      const Real sigma = mean_wall_stress(e.walls());
-      // m_max - 1 per application, as MODEL.md states it (2e4 / E early at 10 kPa): a faster
-      // law lets coarse spheres grow into fines faster than the fines can move away.
-      const Real rate = goal_reached ? 0.1 * fast_rate : fast_rate;
-      const Real factor = 1.0 + std::clamp((goal - sigma) / goal, -1.0, 1.0) * rate;
-      e.scale_radii(factor);
-      growth_factor *= factor;
-    }
-    const Status s = e.step();
-    if (!s.ok() && stage == growth && result.growth_backoffs < max_growth_backoffs && !saved.empty()) {
-      // A sphere crushed between growing neighbours (a fine one between coarse ones, which the
-      // mean stress does not see): go back to a snapshot taken before it started and grow at
-      // half the rate from there. A packing that never fails is not changed by this.
-      const std::int64_t failed_at = e.step_count();
-      const std::size_t back = saved.back().engine.stepping.step_count + growth_snapshot_interval / 2 <= failed_at ? saved.size() - 1 : 0;
-      GrowthSnapshot& g = saved[back];
-      spdlog::warn("pack: {}; growth goes back to step {} at half the rate", s.message, g.engine.stepping.step_count);
-      e = dem::DemEngine::restore(g.engine);
-      growth_factor = g.growth_factor;
-      goal_reached = g.goal_reached;
-      saved.resize(back + 1);
-      truncate_history(result.history, e.step_count());
-      fast_rate *= 0.5;
-      ++result.growth_backoffs;
-      m = dem::measure(e);
-      continue;
-    }
-    if (!s.ok()) {
-      const std::string backoffs =
-          result.growth_backoffs == 0
-              ? std::string()
-              : fmt::format(" (after {} back-offs of the growth, which ran at {:g} x its rate; lower "
-                            "pack.target_stress or raise material.young_modulus)",
-                            result.growth_backoffs, result.growth_rate_scale());
-      result.status = {s.code, fmt::format("pack: {} stage: {}{}", stage_name(stage), s.message, backoffs)};
-      m = dem::measure(e);
-      break;
-    }
-    const std::int64_t step = e.step_count();
-    const bool at_history = step % params.history_interval == 0;
-    const bool at_lubrication = stage == lubrication && step - stage_start >= params.lubrication_interval &&
-                                (step - stage_start) % 50 == 0;
-    if (!at_history && !at_lubrication && step % 50 != 0) continue;
-    m = dem::measure(e);
-    if (at_history) record(result.history, m, stage, mu, growth_factor);
-    const Real stress_error = std::abs(m.mean_stress - goal) / goal;
-    if (!goal_reached && stress_error < 0.05) goal_reached = true;
-    if (progress) {
-      const Real done = (start_porosity - m.porosity) / std::max(start_porosity - params.target_porosity, 1e-6);
-      progress->update(static_cast<std::int64_t>(1000.0 * std::clamp(done, 0.0, 1.0)));
-    }
-    if (stage == growth && goal_reached && stress_error < 0.05 && m.unbalanced_force < params.max_unbalanced_force) {
-      spdlog::info("pack: growth done at step {}: porosity {:.4f}, Z {:.2f}, growth factor {:.4f}", step, m.porosity,
-                   m.coordination, growth_factor);
-      stage = m.porosity <= params.target_porosity + 0.5 * params.porosity_tolerance ? relaxation : lubrication;
-      result.friction_angle = material.friction_angle;
-      stage_start = step;
-    } else if (at_lubrication) {
-      // The porosity is judged on a packing near equilibrium (the friction step waits, up to
-      // four intervals, for the unbalanced force to come down), so that relaxing afterwards
-      // changes it little.
-      const bool settled = m.unbalanced_force < 2.0 * params.max_unbalanced_force ||
-                           step - stage_start >= 4 * params.lubrication_interval;
-      if (!settled) continue;
-      stage_start = step;
-      const Real band_top = params.target_porosity + 0.5 * params.porosity_tolerance;
-      // Accepted: [target, target + tolerance / 2]; the relaxation then compacts by ~1e-3 at most.
-      const Real band_bottom = params.target_porosity;
-      const bool overshot = m.porosity < band_bottom && above && halvings < max_friction_halvings;
-      if (m.porosity <= band_top && !overshot) {
-        // The material's friction comes back for the relaxation: it locks the structure (the
-        // porosity then hardly moves) and is the friction the sample has in later stages.
-        stage = relaxation;
-        result.friction_angle = std::atan(mu);
-        spdlog::info("pack: porosity {:.4f} reached at step {} with friction {:.4g}; relaxing", m.porosity, step, mu);
-        mu = std::tan(material.friction_angle);
-      } else if (overshot) {
-        // The last friction step compacted past the band (at low friction the porosity falls
-        // steeply with it): back to the last packing above the band, and bisect the friction
-        // between that one's and this one's.
-        spdlog::info("pack: porosity {:.4f} at step {} with friction {:.4g} is below the target {}; back to step {} "
-                     "(friction {:.4g})",
-                     m.porosity, step, mu, params.target_porosity, above->engine.stepping.step_count, above->mu);
-        mu_below = mu;
-        e = dem::DemEngine::restore(above->engine);
-        growth_factor = above->growth_factor;
-        truncate_history(result.history, e.step_count());
-        stage_start = e.step_count();
-        friction_exhausted = false;
-        ++halvings;
-        ++result.friction_bisections;
-        mu = 0.5 * (above->mu + mu_below);
-        m = dem::measure(e);
-      } else if (friction_exhausted) {
-        // Frictionless and above the band: wait while it still compacts (it may yet pass the
-        // band, and a bisection then goes back to the last packing with friction); once it
-        // stops, the result says the target is unreachable.
-        if (last_porosity - m.porosity < 0.25 * params.porosity_tolerance) stage = relaxation;
-      } else {
-        // Above the band: this packing is where a bisection would come back to.
-        above = FrictionPoint{e.snapshot(), mu, growth_factor};
-        if (mu_below >= 0.0) {
-          ++halvings;
-          mu = 0.5 * (mu + mu_below);
-        } else if (mu < 1e-2) {
-          mu = 0.0;
-          result.friction_angle = 0.0;
-          friction_exhausted = true;
-        } else {
-          mu *= params.friction_factor;
-        }
-      }
-      e.set_friction_angle(std::atan(mu));
-      last_porosity = m.porosity;
-    } else if (stage == relaxation && stress_error < 0.01 && m.unbalanced_force < params.max_unbalanced_force) {
-      break;
-    }
-  }
-  // The final state, unless the loop has just recorded this very step (a stop on a history
-  // step would otherwise give two rows of the same step).
-  const std::vector<double>& recorded = result.history["step"];
-  if (recorded.empty() || recorded.back() != static_cast<double>(m.step)) record(result.history, m, stage, mu, growth_factor);
-  result.final_measures = m;
-  result.growth_factor = growth_factor;
-  result.steps = e.step_count();
-  result.rebuilds = e.n_rebuilds();
-  result.packing = rescaled(e, cloud, growth_factor);
-  result.packing.target_porosity = params.target_porosity;
-  if (result.status.ok() && friction_exhausted && m.porosity > params.target_porosity + params.porosity_tolerance) {
-    result.status = {StatusCode::not_converged,
-                     fmt::format("pack: the target porosity {} is unreachable for this size distribution: "
-                                 "frictionless, the packing stops at {:.4f} (stable, mean stress {:.4g} Pa)",
-                                 params.target_porosity, m.porosity, m.mean_stress)};
-  }
+  PackResult result = Packer(cloud, material, dem_params, params, progress).run();
   result.wall_seconds = clock.seconds();
   return result;
 }

@@ -1,7 +1,11 @@
 #pragma once
-/// \file Parameters of the pore-scale flow model (YAML section `flow`).
+/// \file Parameters of the pore-scale flow model (YAML section `flow`) and the conditions on
+/// the box faces: plain data (pore_flow.hpp solves with them).
 
+#include "core/box_faces.hpp"
 #include "core/types.hpp"
+
+#include <array>
 
 namespace p2f::pfv {
 
@@ -18,5 +22,14 @@ struct FlowParams {
 
   void validate() const;
 };
+
+/// Condition on one box face.
+struct FaceCondition {
+  bool imposed_pressure = false;  ///< false: no flux through the face.
+  Real pressure = 0.0;            ///< Imposed pressure [Pa] when imposed_pressure.
+};
+
+/// Conditions on the six faces, indexed by Wall (core/box_faces.hpp).
+using BoundaryConditions = std::array<FaceCondition, n_walls>;
 
 }  // namespace p2f::pfv

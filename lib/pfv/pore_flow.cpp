@@ -88,6 +88,27 @@ struct PoreFlow::Impl {
   std::int64_t n_isolated_cells = 0;
   Real isolated_void_volume = 0.0;
   void set_links(const BoundaryConditions& bc);
+
+  // The seams of one solve (PoreFlow::solve()): which system, its right-hand side and matrix,
+  // the solve, the cell pressures and fluxes, the face flows and the mass balance.
+  struct System {
+    std::array<bool, triangulation::n_walls> imposed{};  ///< Faces with an imposed pressure.
+    Real storage_scale = 0.0;  ///< 1 / (K_f dt) of a compressible fluid, else 0.
+    bool same_system = false;  ///< The factorised matrix is still this call's.
+  };
+  bool is_unknown(std::int32_t q) const { return unknown[static_cast<std::size_t>(q)] != 0; }
+  /// The unknowns, storage coefficients and links for `bc` and `terms` (reused while unchanged).
+  System prepare_unknowns(const BoundaryConditions& bc, const TransientTerms& terms);
+  /// The pores' volume rates, the base pressures and rhs; true when some base pressure is not 0.
+  bool assemble_rhs(const TransientTerms& terms, FlowSolution& out);
+  /// The matrix values on the pattern.
+  void assemble_matrix();
+  /// Analysis (once), factorisation (when the system changed) and solve into `pressure`.
+  void solve_system(const System& sys, FlowSolution& out);
+  /// Cell pressures from the pore pressures `p`, and the throat fluxes when asked.
+  void recover(const Eigen::VectorXd& p, bool throat_fluxes, FlowSolution& out) const;
+  /// Face flows and the relative mass balance of the unknowns.
+  void balance(const Eigen::VectorXd& p, bool compressible, FlowSolution& out) const;
 };
 
 void PoreFlow::Impl::set_links(const BoundaryConditions& bc) {
@@ -264,9 +285,10 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc) {
   return solve(bc, steady);
 }
 
-FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms& terms) {
-  Impl& m = *impl_;
-  const std::size_t n = m.mesh.n_cells();
+namespace {
+
+/// Throws RunError when the terms do not fit the mesh or the pressure would be undefined.
+void check_terms(const BoundaryConditions& bc, const TransientTerms& terms, std::size_t n) {
   const bool compressible = terms.bulk_modulus > 0;
   if (!terms.volume_rate.empty() && terms.volume_rate.size() != n)
     throw RunError(fmt::format("pore flow: {} volume rates for {} cells", terms.volume_rate.size(), n));
@@ -278,165 +300,171 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   if (!any && !compressible)
     throw RunError("pore flow: no face has an imposed pressure and the fluid is incompressible; the "
                    "pressure is undefined (drain a face or give the fluid a bulk modulus)");
-  Stopwatch clock;
-  const std::size_t P = m.pore_walls.size();
+}
 
+}  // namespace
+
+PoreFlow::Impl::System PoreFlow::Impl::prepare_unknowns(const BoundaryConditions& bc, const TransientTerms& terms) {
+  const std::size_t n = mesh.n_cells(), P = pore_walls.size();
+  const bool compressible = terms.bulk_modulus > 0;
   // Everything that depends on which faces are imposed, on the storage and on dt only: the
   // unknowns, the storage coefficients and the numeric factorisation. Reused while unchanged.
-  std::array<bool, triangulation::n_walls> imposed{};
-  for (int w = 0; w < triangulation::n_walls; ++w) imposed[static_cast<std::size_t>(w)] = bc[static_cast<std::size_t>(w)].imposed_pressure;
-  const Real storage_scale = compressible ? 1.0 / (terms.bulk_modulus * terms.dt) : 0.0;
-  const bool same_system = m.factorised && imposed == m.factorised_imposed && storage_scale == m.factorised_storage;
-  bool same_faces = m.have_face;
+  System sys;
+  for (int w = 0; w < triangulation::n_walls; ++w)
+    sys.imposed[static_cast<std::size_t>(w)] = bc[static_cast<std::size_t>(w)].imposed_pressure;
+  sys.storage_scale = compressible ? 1.0 / (terms.bulk_modulus * terms.dt) : 0.0;
+  sys.same_system = factorised && sys.imposed == factorised_imposed && sys.storage_scale == factorised_storage;
+  bool same_faces = have_face;
   for (std::size_t w = 0; w < bc.size() && same_faces; ++w)
-    same_faces = bc[w].imposed_pressure == m.face_bc[w].imposed_pressure && bc[w].pressure == m.face_bc[w].pressure;
+    same_faces = bc[w].imposed_pressure == face_bc[w].imposed_pressure && bc[w].pressure == face_bc[w].pressure;
   if (!same_faces) {
-    m.pore_face = m.imposed_face(bc);  // checks the imposed pressures of this call
-    m.face_bc = bc;
-    m.have_face = true;
+    pore_face = imposed_face(bc);  // checks the imposed pressures of this call
+    face_bc = bc;
+    have_face = true;
   }
-  if (!same_system) {
-    m.storage.assign(P, 0.0);
+  if (!sys.same_system) {
+    storage.assign(P, 0.0);
     if (compressible) {
-      for (std::size_t k = 0; k < n; ++k) m.storage[static_cast<std::size_t>(m.pore_of_cell[k])] += m.geometry.void_volume[k];
-      for (Real& b : m.storage) b = b > 0 ? b * storage_scale : 0.0;
+      for (std::size_t k = 0; k < n; ++k) storage[static_cast<std::size_t>(pore_of_cell[k])] += geometry.void_volume[k];
+      for (Real& b : storage) b = b > 0 ? b * sys.storage_scale : 0.0;
     }
-    m.reached = m.connected(m.pore_face, m.storage);
+    reached = connected(pore_face, storage);
   }
-  const std::vector<std::int32_t>& face = m.pore_face;
-  const std::vector<std::uint8_t>& reached = m.reached;
-  if (!same_system || !same_faces) {
-    m.unknown.resize(P);
-    for (std::size_t q = 0; q < P; ++q) m.unknown[q] = face[q] == not_imposed && reached[q];
-    m.set_links(bc);
+  if (!sys.same_system || !same_faces) {
+    unknown.resize(P);
+    for (std::size_t q = 0; q < P; ++q) unknown[q] = pore_face[q] == not_imposed && reached[q];
+    set_links(bc);
   }
-  const std::vector<std::uint8_t>& unknown = m.unknown;
-  auto is_unknown = [&](std::int32_t q) { return unknown[static_cast<std::size_t>(q)] != 0; };
+  return sys;
+}
 
+bool PoreFlow::Impl::assemble_rhs(const TransientTerms& terms, FlowSolution& out) {
+  const std::size_t n = mesh.n_cells(), P = pore_walls.size();
+  const bool compressible = terms.bulk_modulus > 0;
   // The unknowns are x = p - base: base is the imposed pressure of imposed pores, the previous
   // pressure of unknown pores of a compressible fluid (x is then the increment, which the
   // storage term sees without cancellation), 0 otherwise. Identity rows get x = 0.
-  std::vector<Real>& pore_rate = m.pore_rate;
   if (terms.volume_rate.empty()) {
     pore_rate.assign(P, 0.0);
-  } else if (m.pores_are_cells) {
+  } else if (pores_are_cells) {
     pore_rate.assign(terms.volume_rate.begin(), terms.volume_rate.end());
   } else {
     pore_rate.assign(P, 0.0);
     Real* rate = pore_rate.data();
-    const std::int32_t* pore = m.pore_of_cell.data();
+    const std::int32_t* pore = pore_of_cell.data();
     for (std::size_t k = 0; k < n; ++k) rate[pore[k]] += terms.volume_rate[k];
   }
-  bool any_base = m.any_fixed;
+  bool any_base = any_fixed;
   if (compressible) {  // a pore's cells share one pressure: take its first cell's
-    m.base = m.fixed;
+    base = fixed;
     for (std::size_t k = n; k-- > 0;) {
-      const auto q = static_cast<std::size_t>(m.pore_of_cell[k]);
+      const auto q = static_cast<std::size_t>(pore_of_cell[k]);
       if (is_unknown(static_cast<std::int32_t>(q))) {
-        m.base[q] = terms.previous_pressure[k];
-        any_base |= m.base[q] != 0;
+        base[q] = terms.previous_pressure[k];
+        any_base |= base[q] != 0;
       }
     }
   }
-  const std::vector<Real>& base = compressible ? m.base : m.fixed;
-  Eigen::VectorXd& rhs = m.rhs;
+  const std::vector<Real>& b = compressible ? base : fixed;
   rhs.setZero(static_cast<Eigen::Index>(P));
-  FlowSolution out;
   Real isolated_rate = 0.0;
   for (std::size_t q = 0; q < P; ++q) {
     if (is_unknown(static_cast<std::int32_t>(q))) rhs[static_cast<Eigen::Index>(q)] = -pore_rate[q];
-    else if (face[q] == not_imposed) isolated_rate += pore_rate[q];
+    else if (pore_face[q] == not_imposed) isolated_rate += pore_rate[q];
   }
   out.isolated_volume_rate = isolated_rate;
   if (any_base)  // all base 0: no drops
-  for (const Link& l : m.links) {
+  for (const Link& l : links) {
     const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
-    const Real drop = l.g * (base[static_cast<std::size_t>(l.a)] - base[static_cast<std::size_t>(l.b)]);
+    const Real drop = l.g * (b[static_cast<std::size_t>(l.a)] - b[static_cast<std::size_t>(l.b)]);
     if (drop == 0) continue;
     if (ua) rhs[l.a] -= drop;
     if (ub) rhs[l.b] += drop;
   }
-  if (!same_system) {
-    // Values on the pattern built once per mesh (all link entries and all diagonals).
-    linalg::SparseMatrix& A = m.matrix;
-    double* value = A.valuePtr();
-    std::fill(value, value + A.nonZeros(), 0.0);
-    for (std::size_t li = 0; li < m.links.size(); ++li) {
-      const Link& l = m.links[li];
-      const auto& at = m.link_slots[li];
-      const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
-      if (ua && ub) {
-        value[at[2]] -= l.g;
-        value[at[3]] -= l.g;
-      }
-      if (ua) value[at[0]] += l.g;
-      if (ub) value[at[1]] += l.g;
-    }
-    for (std::size_t q = 0; q < P; ++q)
-      value[m.diagonal_slot[q]] += is_unknown(static_cast<std::int32_t>(q)) ? m.storage[q] : m.reference_g;
-  }
-  out.assemble_s = clock.seconds();
+  return any_base;
+}
 
-  if (!m.solver) {
-    m.solver = linalg::SpdSolver::create(m.solver_params, static_cast<std::int64_t>(P));
-    if (Status s = m.solver->analyse(m.matrix); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
+void PoreFlow::Impl::assemble_matrix() {
+  // Values on the pattern built once per mesh (all link entries and all diagonals).
+  double* value = matrix.valuePtr();
+  std::fill(value, value + matrix.nonZeros(), 0.0);
+  for (std::size_t li = 0; li < links.size(); ++li) {
+    const Link& l = links[li];
+    const auto& at = link_slots[li];
+    const bool ua = is_unknown(l.a), ub = is_unknown(l.b);
+    if (ua && ub) {
+      value[at[2]] -= l.g;
+      value[at[3]] -= l.g;
+    }
+    if (ua) value[at[0]] += l.g;
+    if (ub) value[at[1]] += l.g;
   }
-  if (!same_system) {
-    m.factorised = false;
-    if (Status s = m.solver->factorise(m.matrix); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
-    m.factorised = true;
-    m.factorised_imposed = imposed;
-    m.factorised_storage = storage_scale;
+  for (std::size_t q = 0; q < pore_walls.size(); ++q)
+    value[diagonal_slot[q]] += is_unknown(static_cast<std::int32_t>(q)) ? storage[q] : reference_g;
+}
+
+void PoreFlow::Impl::solve_system(const System& sys, FlowSolution& out) {
+  if (!solver) {
+    solver = linalg::SpdSolver::create(solver_params, static_cast<std::int64_t>(pore_walls.size()));
+    if (Status s = solver->analyse(matrix); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
+  }
+  if (!sys.same_system) {
+    factorised = false;
+    if (Status s = solver->factorise(matrix); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
+    factorised = true;
+    factorised_imposed = sys.imposed;
+    factorised_storage = sys.storage_scale;
     out.refactorised = true;
   }
-  Eigen::VectorXd& x = m.pressure;  // the last solution: warm start of an iterative backend
-  if (Status s = m.solver->solve(rhs, x); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
-  if (!all_finite(x)) throw RunError("pore flow: the pressure solution is not finite");
-  Eigen::VectorXd& with_base = m.with_base;
-  if (any_base) {
-    with_base.resize(x.size());
-    for (std::size_t q = 0; q < P; ++q) with_base[static_cast<Eigen::Index>(q)] = x[static_cast<Eigen::Index>(q)] + base[q];
-  }
-  const Eigen::VectorXd& p = any_base ? with_base : x;
+  // pressure: the last solution, the warm start of an iterative backend
+  if (Status s = solver->solve(rhs, pressure); !s.ok()) throw RunError("pore flow: pressure system: " + s.message);
+  if (!all_finite(pressure)) throw RunError("pore flow: the pressure solution is not finite");
+}
 
-  clock.restart();
-  out.solver = m.solver->report();
-  out.n_unknowns = static_cast<std::int64_t>(P);
+void PoreFlow::Impl::recover(const Eigen::VectorXd& p, bool throat_fluxes, FlowSolution& out) const {
+  const std::size_t n = mesh.n_cells();
+  out.solver = solver->report();
+  out.n_unknowns = static_cast<std::int64_t>(pore_walls.size());
   out.cell_pressure.resize(n);
-  out.isolated = m.cell_isolated;
-  out.n_isolated_cells = m.n_isolated_cells;
-  out.isolated_void_volume = m.isolated_void_volume;
-  if (m.pores_are_cells && m.n_isolated_cells == 0) {
+  out.isolated = cell_isolated;
+  out.n_isolated_cells = n_isolated_cells;
+  out.isolated_void_volume = isolated_void_volume;
+  if (pores_are_cells && n_isolated_cells == 0) {
     std::copy(p.data(), p.data() + n, out.cell_pressure.data());
   } else {
     Real* cp = out.cell_pressure.data();
-    const std::uint8_t* isolated = m.cell_isolated.data();
-    const std::int32_t* pore = m.pore_of_cell.data();
+    const std::uint8_t* isolated = cell_isolated.data();
+    const std::int32_t* pore = pore_of_cell.data();
     for (std::size_t k = 0; k < n; ++k) cp[k] = isolated[k] ? 0.0 : p[pore[k]];
   }
-  if (terms.throat_fluxes) {
-    out.throat_flux.resize(m.geometry.throats.size());
-    for (std::size_t t = 0; t < m.geometry.throats.size(); ++t) {
-      const Throat& th = m.geometry.throats[t];
+  if (throat_fluxes) {
+    out.throat_flux.resize(geometry.throats.size());
+    for (std::size_t t = 0; t < geometry.throats.size(); ++t) {
+      const Throat& th = geometry.throats[t];
       out.throat_flux[t] = th.conductance * (out.cell_pressure[static_cast<std::size_t>(th.cell_a)] -
                                              out.cell_pressure[static_cast<std::size_t>(th.cell_b)]);
     }
   }
+}
+
+void PoreFlow::Impl::balance(const Eigen::VectorXd& p, bool compressible, FlowSolution& out) const {
+  const std::size_t P = pore_walls.size();
+  const Eigen::VectorXd& x = pressure;
   // Face flows and the mass balance of the unknowns. The scale of the balance is the total
   // flow through the links and faces of the unknowns (each counted once) plus the sources.
   Real scale = 0.0;
   {
     // Four partial sums: one would chain every addition on the last (the loop's whole cost).
     Real part[4] = {0.0, 0.0, 0.0, 0.0};
-    const std::size_t links = m.inner_g.size();
+    const std::size_t n_links = inner_g.size();
     std::size_t i = 0;
-    for (; i + 4 <= links; i += 4)
+    for (; i + 4 <= n_links; i += 4)
       for (std::size_t j = 0; j < 4; ++j)
-        part[j] += std::abs(m.inner_g[i + j] * (p[m.inner_a[i + j]] - p[m.inner_b[i + j]]));
-    for (; i < links; ++i) part[0] += std::abs(m.inner_g[i] * (p[m.inner_a[i]] - p[m.inner_b[i]]));
+        part[j] += std::abs(inner_g[i + j] * (p[inner_a[i + j]] - p[inner_b[i + j]]));
+    for (; i < n_links; ++i) part[0] += std::abs(inner_g[i] * (p[inner_a[i]] - p[inner_b[i]]));
     scale = (part[0] + part[1]) + (part[2] + part[3]);
   }
-  for (const Impl::FaceLink& l : m.face_links) {
+  for (const Impl::FaceLink& l : face_links) {
     const double q_ab = l.g * (p[l.a] - p[l.b]);
     scale += std::abs(q_ab);
     if (l.face_a != not_imposed) out.face_inflow[static_cast<std::size_t>(l.face_a)] += q_ab;
@@ -448,7 +476,7 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
     volume_rate += pore_rate[q];
     scale += std::abs(pore_rate[q]);
     if (compressible) {
-      const Real s = m.storage[q] * x[static_cast<Eigen::Index>(q)];
+      const Real s = storage[q] * x[static_cast<Eigen::Index>(q)];
       storage_rate += s;
       scale += std::abs(s);
     }
@@ -457,6 +485,30 @@ FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms&
   out.storage_rate = storage_rate;
   for (Real q : out.face_inflow) out.net_inflow += q;
   out.mass_balance_error = scale > 0 ? std::abs(out.net_inflow - out.volume_rate - out.storage_rate) / scale : 0.0;
+}
+
+FlowSolution PoreFlow::solve(const BoundaryConditions& bc, const TransientTerms& terms) {
+  Impl& m = *impl_;
+  check_terms(bc, terms, m.mesh.n_cells());
+  const bool compressible = terms.bulk_modulus > 0;
+  Stopwatch clock;
+  const Impl::System sys = m.prepare_unknowns(bc, terms);
+  FlowSolution out;
+  const bool any_base = m.assemble_rhs(terms, out);
+  if (!sys.same_system) m.assemble_matrix();
+  out.assemble_s = clock.seconds();
+  m.solve_system(sys, out);
+  const std::vector<Real>& base = compressible ? m.base : m.fixed;
+  const Eigen::VectorXd& x = m.pressure;
+  if (any_base) {
+    m.with_base.resize(x.size());
+    for (std::size_t q = 0; q < base.size(); ++q)
+      m.with_base[static_cast<Eigen::Index>(q)] = x[static_cast<Eigen::Index>(q)] + base[q];
+  }
+  const Eigen::VectorXd& p = any_base ? m.with_base : x;
+  clock.restart();
+  m.recover(p, terms.throat_fluxes, out);
+  m.balance(p, compressible, out);
   out.flux_s = clock.seconds();
   return out;
 }

@@ -15,6 +15,7 @@
 
 #include "core/state_fields.hpp"
 #include "linalg/spd_solver.hpp"
+#include "pfv/flow_params.hpp"
 #include "pfv/pore_geometry.hpp"
 
 #include <array>
@@ -24,14 +25,6 @@
 
 namespace p2f::pfv {
 
-/// Condition on one box face.
-struct FaceCondition {
-  bool imposed_pressure = false;  ///< false: no flux through the face.
-  Real pressure = 0.0;            ///< Imposed pressure [Pa] when imposed_pressure.
-};
-
-/// Conditions on the six faces, indexed by triangulation::Wall.
-using BoundaryConditions = std::array<FaceCondition, triangulation::n_walls>;
 
 /// Source and storage terms of a transient solve.
 struct TransientTerms {

@@ -6,13 +6,13 @@
 #include "config/detail/map_reader.hpp"
 #include "dem/dem_params.hpp"
 #include "io/output_params.hpp"
-#include "packing/packer.hpp"
+#include "packing/pack_params.hpp"
 #include "particles/material.hpp"
 #include "particles/loose_cloud.hpp"
 #include "particles/psd.hpp"
 #include "pfv/flow_params.hpp"
-#include "pfv/permeability.hpp"
-#include "sim/stages.hpp"
+#include "pfv/permeameter_params.hpp"
+#include "sim/run_settings.hpp"
 
 namespace p2f::config::detail {
 
