@@ -6,7 +6,9 @@
 #include "core/timer.hpp"
 #include "core/units.hpp"
 #include "io/packing_file.hpp"
+#include "config/scenario.hpp"
 #include "pfv/permeability.hpp"
+#include "sim/stages.hpp"
 #ifdef P2F_HAVE_LBM
 #include "cmd_perm_lbm.hpp"
 #endif
@@ -21,78 +23,50 @@ namespace p2f::app {
 
 namespace {
 
-double quantity_option(const std::string& option, const std::string& text, const units::Dimension& dim) {
-  std::string error;
-  const auto v = units::parse_as(text, dim, error);
-  if (!v) throw input_error({}, option, text, error);
-  return *v;
-}
-
-std::vector<int> parse_axes(const std::string& axis) {
-  if (axis == "x") return {0};
-  if (axis == "y") return {1};
-  if (axis == "z") return {2};
-  if (axis == "all") return {0, 1, 2};
+/// `--axis` as the list of permeameter.axes.
+std::string axes_value(const std::string& axis) {
+  if (axis == "x") return "[0]";
+  if (axis == "y") return "[1]";
+  if (axis == "z") return "[2]";
+  if (axis == "all") return "[0, 1, 2]";
   throw input_error({}, "--axis", axis, "must be x, y, z or all");
 }
 
-linalg::SolverKind parse_solver(const std::string& s) {
-  if (s == "auto") return linalg::SolverKind::automatic;
-  if (s == "cholmod") return linalg::SolverKind::cholmod;
-  if (s == "amg") return linalg::SolverKind::amg_cg;
+/// `--solver` as linear_solver.kind.
+std::string solver_value(const std::string& s) {
+  if (s == "auto") return "automatic";
+  if (s == "cholmod") return "cholmod";
+  if (s == "amg") return "amg_cg";
   throw input_error({}, "--solver", s, "must be auto, cholmod or amg");
 }
 
-/// Largest system `--solver auto` gives to CHOLMOD in `perm` [unknowns].
-constexpr std::int64_t perm_direct_max_unknowns = 50000;
-/// Above this porosity, and at this size ratio or more, perm warns that the model leaves its
-/// range (docs/validation.md section 3: simple cubic arrays; fines added to a coarse packing).
-constexpr double loose_porosity = 0.5;
-constexpr double bimodal_size_ratio = 8.0;
+/// Largest system `--solver auto` gives to CHOLMOD in `perm` [unknowns]: a permeameter solves
+/// each mesh one to three times, and beyond ~50 000 unknowns (~8 000 spheres) one AMG-CG setup
+/// and solve is cheaper than a Cholesky factorisation (docs/permeability.md), unlike the
+/// coupled loop, which reuses a factor for many steps.
+constexpr const char* perm_direct_max_unknowns = "50000";
 
-std::string text_report(const PermOptions& o, const pfv::PermeabilityReport& r, double read_s) {
-  const auto& m = r.measures;
-  std::string out = fmt::format("pore2field perm {}\n", o.packing);
-  auto row = [&out](const std::string& k, const std::string& v) { out += fmt::format("  {:<26} {}\n", k, v); };
-  row("spheres", fmt::format("{} ({} hidden)", m.n_spheres, r.n_hidden_spheres));
-  row("cells / pores / throats", fmt::format("{} / {} / {}", r.n_cells, r.n_pores, r.n_throats));
-  row("porosity", fmt::format("{:.6f}", m.porosity));
-  row("D* = V_void / S_wetted", fmt::format("{:.6g} m", m.d_star));
-  row("d10 / Sauter diameter", fmt::format("{:.6g} m / {:.6g} m", m.d10, m.sauter_diameter));
-  for (const auto& a : r.axes) {
-    out += fmt::format("axis {}:\n", axis_name[a.axis]);
-    row("K", fmt::format("{:.6e} m^2", a.K));
-    row("K*", fmt::format("{:.6g}", a.K_star));
-    row("hydraulic conductivity", fmt::format("{:.6e} m/s", a.hydraulic_conductivity));
-    row("Q_in / Q_out", fmt::format("{:.6e} / {:.6e} m^3/s", a.inflow, a.outflow));
-    row("mass balance", fmt::format("{:.2e}", a.mass_balance));
-    row("solver", a.flow.solver.summary());
-    if (a.flow.n_isolated_cells > 0)
-      row("isolated cells", fmt::format("{} ({:.3e} m^3 of void, no flux)", a.flow.n_isolated_cells,
-                                        a.flow.isolated_void_volume));
-  }
-  out += estimates_text("PFV", r.estimates, r.axes.front().K);
-  out += fmt::format("  {:<26} {}\n", "geometry", r.geometry_summary);
-  row("times", times_text(read_s, r.times));
-  row("peak memory", fmt::format("{:.1f} MB", static_cast<double>(peak_memory_bytes()) / 1e6));
-  return out;
+/// The command's settings as a scenario: the packing loaded, then one permeameter stage; every
+/// option an override of its key, read by the same rules as a YAML scenario.
+config::Scenario perm_scenario(const PermOptions& o) {
+  const std::vector<config::Override> overrides{
+      {"stages.load.kind", "load", "perm"},
+      {"stages.load.packing", o.packing, "PACKING", true},
+      {"stages.permeameter.kind", "permeameter", "perm"},
+      {"flow.viscosity", o.viscosity, "--viscosity"},
+      {"permeameter.pressure_drop", o.pressure_drop, "--dp"},
+      {"permeameter.axes", axes_value(o.axis), "--axis"},
+      {"linear_solver.kind", solver_value(o.solver), "--solver"},
+      {"linear_solver.relative_tolerance", fmt::format("{}", o.tolerance), "--tolerance"},
+      {"linear_solver.direct_max_unknowns", perm_direct_max_unknowns, "perm"}};
+  return config::parse_scenario("", "pore2field perm", overrides);
 }
 
-/// Where the pore-throat model is known to be wrong by more than its usual 10-20 %
-/// (docs/validation.md section 3): loose packings and strongly bimodal ones.
-void warn_outside_model_range(const particles::Packing& packing, const pfv::PermeabilityReport& r) {
-  const double porosity = r.measures.porosity;
-  if (porosity > loose_porosity)
-    spdlog::warn("perm: porosity {:.3f} is above the model's range (dense packings): the pore-throat model "
-                 "overestimates loose packings, x1.4 at porosity 0.55 and x2 at 0.66 on simple cubic arrays "
-                 "(docs/validation.md)", porosity);
-  const auto& radius = packing.spheres.radius;
-  if (radius.empty()) return;
-  const auto [lo, hi] = std::minmax_element(radius.begin(), radius.end());
-  if (*lo > 0 && *hi / *lo >= bimodal_size_ratio)
-    spdlog::warn("perm: size ratio {:.3g}: small spheres loose in large pores split them into cells that "
-                 "conduct too much (K x1.25 at ratio 10 and x1.56 at 20 when fines are added to a coarse "
-                 "packing, where the exact K can only fall; docs/validation.md)", *hi / *lo);
+std::string text_report(const PermOptions& o, const sim::StageReport& rep, double read_s) {
+  std::string out = fmt::format("pore2field perm {}\n", o.packing) + rep.text;
+  out += fmt::format("  {:<26} {}\n", "times", times_text(read_s, rep.permeability->times));
+  out += fmt::format("  {:<26} {:.1f} MB\n", "peak memory", static_cast<double>(peak_memory_bytes()) / 1e6);
+  return out;
 }
 
 nlohmann::json json_report(const PermOptions& o, const pfv::PermeabilityReport& r, double read_s) {
@@ -128,59 +102,34 @@ nlohmann::json json_report(const PermOptions& o, const pfv::PermeabilityReport& 
 }  // namespace
 
 int perm(const PermOptions& o, const Context& ctx) {
-  pfv::FlowParams flow;
-  flow.viscosity = quantity_option("--viscosity", o.viscosity, units::viscosity);
-  pfv::PermeameterParams permeameter;
-  permeameter.axes = parse_axes(o.axis);
-  permeameter.pressure_drop = quantity_option("--dp", o.pressure_drop, units::pressure);
   if (o.walls != "slip" && o.walls != "no-slip") throw input_error({}, "--walls", o.walls, "must be slip or no-slip");
+  if (o.model != "pfv" && o.model != "lbm") throw input_error({}, "--model", o.model, "must be pfv or lbm");
+  const config::Scenario sc = perm_scenario(o);
   if (o.model == "lbm") {
 #ifdef P2F_HAVE_LBM
-    return perm_lbm(o, flow, permeameter, ctx);
+    return perm_lbm(o, sc.flow, sc.permeameter, ctx);
 #else
     throw input_error({}, "--model", o.model,
                       "this build has no lattice-Boltzmann model: install the Debian package libplb-dev "
                       "(Palabos, AGPL-3.0) and rebuild (bash scripts/build)");
 #endif
   }
-  if (o.model != "pfv") throw input_error({}, "--model", o.model, "must be pfv or lbm");
   if (o.walls != "slip")
     throw input_error({}, "--walls", o.walls,
                       "the PFV permeameter has slip lateral walls only so far; no-slip walls exist in --model lbm");
-  linalg::SolverParams solver;
-  solver.kind = parse_solver(o.solver);
-  solver.relative_tolerance = o.tolerance;
-  // A permeameter solves each mesh one to three times: beyond ~50 000 unknowns (~8 000
-  // spheres) one AMG-CG setup and solve is cheaper than a Cholesky factorisation
-  // (docs/permeability.md), unlike the coupled loop, which reuses a factor for many steps.
-  solver.direct_max_unknowns = perm_direct_max_unknowns;
-  solver.validate();
-
   if (!o.output.empty()) add_log_file(std::filesystem::path(o.output).replace_extension(".log").string());
+  io::FileMetadata meta;
+  meta.resolved_config = sc.resolved_yaml;
+  const ProgressStyle style = o.json ? ProgressStyle::none : ctx.verbosity.progress_style();
+  sim::Sample sample;
   Stopwatch clock;
-  const particles::Packing packing = io::read_packing_any(o.packing);
+  sim::run_stage(sc, sc.stages.at(0), sample, meta, style);  // load
   const double read_s = clock.seconds();
-  spdlog::debug("perm: read {} spheres in {:.3f} s", packing.spheres.n(), read_s);
-  Progress progress("perm", 2 + static_cast<std::int64_t>(permeameter.axes.size()), "phases",
-                    o.json ? ProgressStyle::none : ctx.verbosity.progress_style());
-  const pfv::PermeabilityReport r = pfv::measure_permeability(packing, flow, permeameter, solver, &progress);
-  for (const auto& a : r.axes) {
-    if (a.flow.n_isolated_cells > 0)
-      spdlog::warn("perm: axis {}: {} cells ({:.3e} m^3 of void) have no path to an imposed pressure and "
-                   "carry no flux", axis_name[a.axis], a.flow.n_isolated_cells, a.flow.isolated_void_volume);
-    if (a.mass_balance > 1e-8)
-      spdlog::warn("perm: axis {}: mass balance {:.2e}; tighten --tolerance", axis_name[a.axis], a.mass_balance);
-  }
-  warn_outside_model_range(packing, r);
-  if (!o.output.empty()) {
-    const std::string options = fmt::format(
-        "perm:\n  packing: \"{}\"\n  axis: {}\n  viscosity: {:.17g}\n  pressure_drop: {:.17g}\n"
-        "  solver: {}\n  tolerance: {:.17g}\n",
-        o.packing, o.axis, flow.viscosity, permeameter.pressure_drop, o.solver, o.tolerance);
-    write_permeability_output(o.output, packing, r, options, ctx);
-  }
-  if (o.json) fmt::print("{}\n", json_report(o, r, read_s).dump(2));
-  else fmt::print("{}", text_report(o, r, read_s));
+  spdlog::debug("perm: read {} spheres in {:.3f} s", sample.packing.spheres.n(), read_s);
+  const sim::StageReport rep = sim::run_stage(sc, sc.stages.at(1), sample, meta, style);  // permeameter
+  if (!o.output.empty()) write_permeability_output(o.output, sample.packing, *rep.permeability, sc.resolved_yaml, ctx);
+  if (o.json) fmt::print("{}\n", json_report(o, *rep.permeability, read_s).dump(2));
+  else fmt::print("{}", text_report(o, rep, read_s));
   return 0;
 }
 

@@ -43,8 +43,8 @@ int main(int argc, char** argv) {
   auto* pm = app.add_subcommand("perm", "Permeability of a packing (HDF5 or x y z r text)");
   existing_file(pm->add_option("packing", perm_o.packing, "Packing file")->required());
   pm->add_option("--axis", perm_o.axis, "Flow axis: x, y, z or all")->capture_default_str();
-  pm->add_option("--viscosity", perm_o.viscosity, "Fluid viscosity, e.g. \"1e-3 Pa*s\"")->capture_default_str();
-  pm->add_option("--dp", perm_o.pressure_drop, "Pressure drop, e.g. \"10 kPa\"")->capture_default_str();
+  pm->add_option("--viscosity", perm_o.viscosity, "Fluid viscosity (flow.viscosity): SI number or with units, e.g. 1e-3 or \"1 mPa*s\"")->capture_default_str();
+  pm->add_option("--dp", perm_o.pressure_drop, "Pressure drop (permeameter.pressure_drop): SI number or with units, e.g. 1e4 or \"10 kPa\"")->capture_default_str();
   pm->add_option("--solver", perm_o.solver, "Linear solver: auto, cholmod or amg")->capture_default_str();
   pm->add_option("--tolerance", perm_o.tolerance, "Relative residual of the AMG-CG solver")->capture_default_str();
   pm->add_option("-o,--output", perm_o.output, "Write pressures and throat fluxes (.h5 + .xdmf)");

@@ -12,16 +12,9 @@
 
 namespace p2f::app {
 
-inline constexpr const char* axis_name[3] = {"x", "y", "z"};
+using pfv::estimates_text;
 
-/// The estimates table, "<model>/estimate" against `K_model`.
-inline std::string estimates_text(const std::string& model, const std::vector<pfv::Estimate>& estimates,
-                                  double K_model) {
-  std::string out = fmt::format("estimates:                    K [m^2]        K*        {}/estimate\n", model);
-  for (const auto& e : estimates)
-    out += fmt::format("  {:<26} {:.6e}   {:.6g}   {:.4g}\n", e.name, e.K, e.K_star, e.K > 0 ? K_model / e.K : 0.0);
-  return out;
-}
+inline constexpr const char* axis_name[3] = {"x", "y", "z"};
 
 /// "read 0.004 s, voxelise 0.016 s, ...".
 inline std::string times_text(double read_s, const PhaseTimes& times) {

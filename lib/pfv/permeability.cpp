@@ -5,7 +5,9 @@
 #include "triangulation/triangulate.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace p2f::pfv {
@@ -120,6 +122,71 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
   }
   if (progress) progress->finish();
   return r;
+}
+
+namespace {
+
+constexpr const char* axis_names[3] = {"x", "y", "z"};
+/// Above this porosity, and at this size ratio or more, the model leaves its range
+/// (docs/validation.md section 3: simple cubic arrays; fines added to a coarse packing).
+constexpr double loose_porosity = 0.5;
+constexpr double bimodal_size_ratio = 8.0;
+
+}  // namespace
+
+std::string estimates_text(const std::string& model, const std::vector<Estimate>& estimates, double K_model) {
+  std::string out = fmt::format("estimates:                    K [m^2]        K*        {}/estimate\n", model);
+  for (const auto& e : estimates)
+    out += fmt::format("  {:<26} {:.6e}   {:.6g}   {:.4g}\n", e.name, e.K, e.K_star, e.K > 0 ? K_model / e.K : 0.0);
+  return out;
+}
+
+std::string report_text(const PermeabilityReport& r) {
+  const auto& m = r.measures;
+  std::string out;
+  auto row = [&out](const std::string& k, const std::string& v) { out += fmt::format("  {:<26} {}\n", k, v); };
+  row("spheres", fmt::format("{} ({} hidden)", m.n_spheres, r.n_hidden_spheres));
+  row("cells / pores / throats", fmt::format("{} / {} / {}", r.n_cells, r.n_pores, r.n_throats));
+  row("porosity", fmt::format("{:.6f}", m.porosity));
+  row("D* = V_void / S_wetted", fmt::format("{:.6g} m", m.d_star));
+  row("d10 / Sauter diameter", fmt::format("{:.6g} m / {:.6g} m", m.d10, m.sauter_diameter));
+  for (const auto& a : r.axes) {
+    out += fmt::format("axis {}:\n", axis_names[a.axis]);
+    row("K", fmt::format("{:.6e} m^2", a.K));
+    row("K*", fmt::format("{:.6g}", a.K_star));
+    row("hydraulic conductivity", fmt::format("{:.6e} m/s", a.hydraulic_conductivity));
+    row("Q_in / Q_out", fmt::format("{:.6e} / {:.6e} m^3/s", a.inflow, a.outflow));
+    row("mass balance", fmt::format("{:.2e}", a.mass_balance));
+    row("solver", a.flow.solver.summary());
+    if (a.flow.n_isolated_cells > 0)
+      row("isolated cells", fmt::format("{} ({:.3e} m^3 of void, no flux)", a.flow.n_isolated_cells,
+                                        a.flow.isolated_void_volume));
+  }
+  if (!r.axes.empty()) out += estimates_text("PFV", r.estimates, r.axes.front().K);
+  out += fmt::format("  {:<26} {}\n", "geometry", r.geometry_summary);
+  return out;
+}
+
+void warn_about(const particles::Packing& packing, const PermeabilityReport& r) {
+  for (const auto& a : r.axes) {
+    if (a.flow.n_isolated_cells > 0)
+      spdlog::warn("perm: axis {}: {} cells ({:.3e} m^3 of void) have no path to an imposed pressure and "
+                   "carry no flux", axis_names[a.axis], a.flow.n_isolated_cells, a.flow.isolated_void_volume);
+    if (a.mass_balance > 1e-8)
+      spdlog::warn("perm: axis {}: mass balance {:.2e}; tighten --tolerance", axis_names[a.axis], a.mass_balance);
+  }
+  const double porosity = r.measures.porosity;
+  if (porosity > loose_porosity)
+    spdlog::warn("perm: porosity {:.3f} is above the model's range (dense packings): the pore-throat model "
+                 "overestimates loose packings, x1.4 at porosity 0.55 and x2 at 0.66 on simple cubic arrays "
+                 "(docs/validation.md)", porosity);
+  const auto& radius = packing.spheres.radius;
+  if (radius.empty()) return;
+  const auto [lo, hi] = std::minmax_element(radius.begin(), radius.end());
+  if (*lo > 0 && *hi / *lo >= bimodal_size_ratio)
+    spdlog::warn("perm: size ratio {:.3g}: small spheres loose in large pores split them into cells that "
+                 "conduct too much (K x1.25 at ratio 10 and x1.56 at 20 when fines are added to a coarse "
+                 "packing, where the exact K can only fall; docs/validation.md)", *hi / *lo);
 }
 
 }  // namespace p2f::pfv

@@ -87,4 +87,17 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
                                         const PermeameterParams& permeameter,
                                         const linalg::SolverParams& solver, Progress* progress = nullptr);
 
+/// The estimates table, "<model>/estimate" against `K_model` (the PFV and LBM reports).
+std::string estimates_text(const std::string& model, const std::vector<Estimate>& estimates, double K_model);
+
+/// The measurement as text (the perm command and the permeameter stage print the same):
+/// counts, porosity, D*, d10 and Sauter diameter; per axis K, K*, k, Q_in / Q_out, mass
+/// balance, solver, isolated cells; the estimates table; the geometry's counts.
+std::string report_text(const PermeabilityReport& r);
+
+/// Warns (log) where the result needs care: isolated cells, a mass balance above 1e-8, and the
+/// packings where the pore-throat model is known to be wrong by more than its usual 10-20 %
+/// (loose ones, above porosity 0.5; strongly bimodal ones, size ratio 8 or more).
+void warn_about(const particles::Packing& packing, const PermeabilityReport& r);
+
 }  // namespace p2f::pfv

@@ -19,10 +19,15 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "dem/engine.hpp"
 #include "io/metadata.hpp"
+#include "io/results_file.hpp"
+#include "particles/packing.hpp"
+#include "pfv/permeability.hpp"
 #include "sim/run_settings.hpp"
 #include "sim/run_state.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,7 +38,32 @@ struct StageReport {
   std::string name;
   std::string text;   ///< Lines for the terminal.
   Status status;
+  /// permeameter: the measurement (for the perm command's JSON and pore fields).
+  std::optional<pfv::PermeabilityReport> permeability;
+  /// pack: the packing file written (`<...>_failed.h5` when the packing diverged).
+  std::string packing_file;
 };
+
+/// The sample as it goes from stage to stage.
+struct Sample {
+  particles::Packing packing;
+  std::optional<dem::DemEngine> engine;  ///< From the first DEM stage on.
+  bool packing_changed = false;          ///< The packing file is to be written at the end.
+  /// The packing in the engine's current state.
+  particles::Packing current() const;
+};
+
+/// Where a stage writes when it runs outside a run (run_stage()).
+struct StageOutputs {
+  io::ResultsWriter* results = nullptr;  ///< Frames; null: none.
+  std::string packing_file;              ///< pack: the packing file; empty: `<name>_packing.h5`.
+};
+
+/// Runs one stage of `settings` on `sample` outside a run, as the run would (the pack and
+/// perm commands): frames only into `outputs.results`, no checkpoints. RunError for a stage
+/// that steps the engine (those need a run: run_stages()).
+StageReport run_stage(const RunSettings& settings, const StageParams& stage, Sample& sample,
+                      const io::FileMetadata& metadata, ProgressStyle progress, const StageOutputs& outputs = {});
 
 /// Where a restarted run continues: a checkpoint that run_stages() wrote, and its path.
 struct RestartPoint {

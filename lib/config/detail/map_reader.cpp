@@ -199,6 +199,17 @@ std::string value_text(const YAML::Node& node) {
   return items.size() > max_shown ? "[...]" : fmt::format("[{}]", printable(items));
 }
 
+std::optional<SourceLocation> ReadContext::origin_of(const YAML::Node& node) const {
+  for (const auto& [set, option] : origins)
+    if (set.is(node)) return SourceLocation{option, 0, 0};
+  return std::nullopt;
+}
+
+SourceLocation ReadContext::locate(const YAML::Node& node) const {
+  if (std::optional<SourceLocation> option = origin_of(node)) return *option;
+  return location_of(node.Mark(), file);
+}
+
 MapReader::MapReader(const YAML::Node& node, std::string path, ReadContext& context,
                      SourceLocation where)
     : path_(std::move(path)), context_(context), where_(std::move(where)) {
@@ -206,13 +217,13 @@ MapReader::MapReader(const YAML::Node& node, std::string path, ReadContext& cont
   if (!node.IsDefined() || node.IsNull()) return;
   if (!node.IsMap()) {
     finished_ = true;
-    throw input_error(location_of(node.Mark(), context_.file), path_, value_text(node),
+    throw input_error(context_.locate(node), path_, value_text(node),
                       path_.empty() ? "a scenario must be a mapping of sections: psd, cloud, output"
                                     : "must be a mapping: one 'key: value' per line");
   }
   for (auto it = node.begin(); it != node.end(); ++it) {
     const YAML::Node key = it->first;  // a copy: `it->` yields a temporary proxy
-    const SourceLocation at = location_of(key.Mark(), context_.file);
+    const SourceLocation at = context_.locate(key);
     if (!key.IsScalar() || key.Scalar().empty()) {
       finished_ = true;
       throw input_error(at, "", value_text(key), "a key must be a plain word");
@@ -222,7 +233,7 @@ MapReader::MapReader(const YAML::Node& node, std::string path, ReadContext& cont
         finished_ = true;
         throw key_error(at, key_path(printable(seen.key)),
                         fmt::format("duplicate key; first given at line {}",
-                                    location_of(seen.key_node.Mark(), context_.file).line));
+                                    context_.locate(seen.key_node).line));
       }
     }
     items_.push_back(Item{key.Scalar(), key, YAML::Node(it->second), false});
@@ -255,10 +266,11 @@ std::string MapReader::key_path(std::string_view key) const {
 }
 
 SourceLocation MapReader::value_location(const Item& item) const {
+  if (std::optional<SourceLocation> option = context_.origin_of(item.value)) return *option;
   // A null value's mark is where the parser noticed it is missing (often the next line).
-  const SourceLocation at = location_of(item.value.Mark(), context_.file);
+  const SourceLocation at = context_.locate(item.value);
   if (at.line > 0 && !item.value.IsNull()) return at;
-  return location_of(item.key_node.Mark(), context_.file);
+  return context_.locate(item.key_node);
 }
 
 void MapReader::fail(const Item& item, std::string_view rule) const {
@@ -267,7 +279,7 @@ void MapReader::fail(const Item& item, std::string_view rule) const {
 
 void MapReader::fail_at(const YAML::Node& node, const std::string& key,
                         std::string_view rule) const {
-  throw input_error(location_of(node.Mark(), context_.file), key, value_text(node), rule);
+  throw input_error(context_.locate(node), key, value_text(node), rule);
 }
 
 std::vector<std::string> MapReader::keys() const {
@@ -280,7 +292,7 @@ MapReader MapReader::section(std::string_view key) {
   const Item* item = take(key);
   if (item == nullptr) return MapReader(YAML::Node(), key_path(key), context_);
   return MapReader(item->value, key_path(key), context_,
-                   location_of(item->key_node.Mark(), context_.file));
+                   context_.locate(item->key_node));
 }
 
 double MapReader::read_quantity(const YAML::Node& node, const std::string& key,
@@ -467,7 +479,7 @@ void MapReader::finish() {
         : candidates.empty()
             ? std::string("unknown key; this section takes no keys")
             : fmt::format("unknown key; expected one of {}", list_of_names(candidates));
-    throw key_error(location_of(item.key_node.Mark(), context_.file), key_path(printable(item.key)),
+    throw key_error(context_.locate(item.key_node), key_path(printable(item.key)),
                     rule);
   }
 }

@@ -28,6 +28,7 @@
 #include <exception>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -82,6 +83,13 @@ struct GreaterThan : Range {
 struct ReadContext {
   std::string file;       ///< Name used in messages ("case.yaml", "<string>").
   ResolvedTree resolved;  ///< Every setting read so far.
+  /// Nodes set by an override (a command-line option), with the option that set them.
+  std::vector<std::pair<YAML::Node, std::string>> origins;
+
+  /// The option that set `node`, when an override did.
+  std::optional<SourceLocation> origin_of(const YAML::Node& node) const;
+  /// Where `node` came from: its option, or file:line:col.
+  SourceLocation locate(const YAML::Node& node) const;
 };
 
 /// Reads the keys of one YAML mapping (a section) into typed fields.

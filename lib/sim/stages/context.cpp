@@ -10,7 +10,7 @@
 
 #include <filesystem>
 
-namespace p2f::sim::stage {
+namespace p2f::sim {
 
 particles::Packing Sample::current() const {
   if (!engine) return packing;
@@ -19,6 +19,10 @@ particles::Packing Sample::current() const {
   p.spheres = engine->particles();
   return p;
 }
+
+}  // namespace p2f::sim
+
+namespace p2f::sim::stage {
 
 RunState Checkpointer::begin() const {
   RunState r;
@@ -58,12 +62,13 @@ std::string wall_line(const dem::DemEngine& e) {
                      w.stress(x_max), w.stress(y_min), w.stress(y_max), w.stress(z_min), w.stress(z_max));
 }
 
-void write_coupled_frame(io::ResultsWriter& out, const dem::DemEngine& e, const CoupledFlow& flow) {
+void write_coupled_frame(io::ResultsWriter* out, const dem::DemEngine& e, const CoupledFlow& flow) {
+  if (!out) return;
   io::PoreFrame pores = pore_mesh_frame(flow.mesh(), e.particles());
   pores.cell_fields.push_back({"pressure", "Pa", flow.solution().cell_pressure, {}});
   pores.cell_fields.push_back({"void_volume", "m^3", flow.geometry().void_volume, {}});
   const particles::ParticleSet& sp = e.particles();
-  out.write_frame(e.time(), e.step_count(), sp, {{"fluid_force", "N", {}, sp.external_force}}, &pores);
+  out->write_frame(e.time(), e.step_count(), sp, {{"fluid_force", "N", {}, sp.external_force}}, &pores);
 }
 
 }  // namespace p2f::sim::stage

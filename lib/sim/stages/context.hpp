@@ -17,15 +17,6 @@
 
 namespace p2f::sim::stage {
 
-/// The sample as it goes from stage to stage.
-struct Sample {
-  particles::Packing packing;
-  std::optional<dem::DemEngine> engine;  ///< From the first DEM stage on.
-  bool packing_changed = false;          ///< The packing file is to be written at the end.
-  /// The packing in the engine's current state.
-  particles::Packing current() const;
-};
-
 /// Writes the checkpoints of one stage: the engine plus the run state the stage fills in.
 struct Checkpointer {
   std::string path;
@@ -43,7 +34,8 @@ struct Context {
   const RunSettings& settings;
   const StageParams& stage;
   Sample& sample;
-  io::ResultsWriter& out;
+  /// The run's results file (frames); null outside a run (run_stage()).
+  io::ResultsWriter* out;
   const Checkpointer& checkpoints;
   const io::FileMetadata& metadata;
   ProgressStyle progress;
@@ -51,6 +43,8 @@ struct Context {
   const RunState* resume = nullptr;
   /// Its file, for messages.
   std::string resume_file;
+  /// Where the pack stage writes the packing; empty: `<name>_packing.h5`.
+  std::string packing_file;
 
   /// The engine for this stage: the restored one, the one from earlier stages with this
   /// stage's wall controls, or a new one on the sample's packing.
@@ -74,8 +68,8 @@ std::string output_path(const io::OutputParams& out, const std::string& suffix);
 /// "wall stresses x a / b, y c / d, z e / f Pa".
 std::string wall_line(const dem::DemEngine& e);
 /// A frame of the coupled state: the spheres with their fluid force, the pores with pressure
-/// and void volume.
-void write_coupled_frame(io::ResultsWriter& out, const dem::DemEngine& e, const CoupledFlow& flow);
+/// and void volume (nothing when `out` is null).
+void write_coupled_frame(io::ResultsWriter* out, const dem::DemEngine& e, const CoupledFlow& flow);
 
 StageReport pack(Context& c);
 StageReport load(Context& c);

@@ -10,7 +10,7 @@ StageReport load(Context& c) {
   Sample& s = c.sample;
   s.packing = io::read_packing_any(c.stage.packing);
   s.engine.reset();
-  c.out.write_frame(0.0, 0, s.packing.spheres);
+  if (c.out) c.out->write_frame(0.0, 0, s.packing.spheres);
   return {c.stage.name,
           fmt::format("  {:<24} {} spheres from {}, porosity {:.4f}\n", "loaded", s.packing.spheres.n(),
                       c.stage.packing, particles::porosity(s.packing)),

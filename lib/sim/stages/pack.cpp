@@ -3,8 +3,12 @@
 #include "packing/packer.hpp"
 #include "particles/loose_cloud.hpp"
 #include "sim/stages/context.hpp"
+#include "sim/stages/pack_report.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
 
 namespace p2f::sim::stage {
 
@@ -15,7 +19,9 @@ StageReport pack(Context& c) {
     Progress progress("loose cloud", in.cloud.n, "spheres", c.progress);
     cloud = particles::make_loose_cloud(in.psd, in.cloud, &progress);
   }
-  c.out.write_frame(0.0, 0, cloud.spheres);
+  spdlog::info("pack: {} spheres, cloud porosity {:.4f}; growth to {:.4g} Pa, then lubrication to porosity {}",
+               cloud.spheres.n(), particles::porosity(cloud), in.pack.target_stress, in.pack.target_porosity);
+  if (c.out) c.out->write_frame(0.0, 0, cloud.spheres);
   packing::PackResult packed;
   {
     Progress progress("packing (porosity)", 1000, "per mille", c.progress);
@@ -24,15 +30,22 @@ StageReport pack(Context& c) {
   Sample& s = c.sample;
   s.packing = packed.packing;
   s.engine.reset();
-  c.out.write_frame(packed.final_measures.time, packed.steps, s.packing.spheres);
-  io::write_packing(c.output_path("_packing.h5"), s.packing, c.metadata, packed.history);
-  if (in.output.write_text) io::write_packing_text(c.output_path("_packing.txt"), s.packing);
+  if (c.out) c.out->write_frame(packed.final_measures.time, packed.steps, s.packing.spheres);
+  // A diverged packing keeps its state for inspection beside the packing file, never in it.
+  const bool usable = packed.status.ok() || packed.status.code == StatusCode::not_converged;
+  const std::string file = c.packing_file.empty() ? c.output_path("_packing.h5") : c.packing_file;
+  const std::string written =
+      usable ? file : (std::filesystem::path(file).replace_extension("").string() + "_failed.h5");
+  io::write_packing(written, s.packing, c.metadata, packed.history);
+  if (in.output.write_text && usable)
+    io::write_packing_text(std::filesystem::path(written).replace_extension(".txt").string(), s.packing);
   s.packing_changed = false;  // just written with its history
-  return {c.stage.name,
-          fmt::format("  {:<24} {} spheres, porosity {:.4f} (target {:.4f}), {} steps, {:.1f} s\n", "packed",
-                      s.packing.spheres.n(), particles::porosity(s.packing), in.pack.target_porosity, packed.steps,
-                      packed.wall_seconds),
-          packed.status};
+  StageReport rep{c.stage.name,
+                  packing_summary(s.packing) + pack_report(packed, cloud) +
+                      fmt::format("  {:<24} {}\n", "packing file", written),
+                  packed.status};
+  rep.packing_file = written;
+  return rep;
 }
 
 }  // namespace p2f::sim::stage

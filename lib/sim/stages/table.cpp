@@ -54,6 +54,15 @@ std::size_t restart_stage(const std::vector<StageParams>& stages, const RestartP
 
 }  // namespace
 
+StageReport run_stage(const RunSettings& settings, const StageParams& st, Sample& sample,
+                      const io::FileMetadata& metadata, ProgressStyle progress, const StageOutputs& outputs) {
+  if (entry(st.kind).steps_engine)
+    throw RunError(fmt::format("stage '{}' steps the engine: it runs in a scenario (run_stages)", st.name));
+  const stage::Checkpointer none{};
+  stage::Context c{settings, st, sample, outputs.results, none, metadata, progress, nullptr, {}, outputs.packing_file};
+  return entry(st.kind).run(c);
+}
+
 std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadata& metadata, ProgressStyle style,
                                     const RestartPoint* restart) {
   std::vector<StageParams> stages = in.stages;
@@ -63,7 +72,7 @@ std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadat
     p.kind = StageKind::pack;
     stages.push_back(p);
   }
-  stage::Sample s;
+  Sample s;
   std::size_t first = 0;
   if (restart) {
     first = restart_stage(stages, *restart);
@@ -80,8 +89,8 @@ std::vector<StageReport> run_stages(const RunSettings& in, const io::FileMetadat
     spdlog::info("stage {}/{}: {}{}", i + 1, stages.size(), st.name, resuming ? " (restarted)" : "");
     Stopwatch clock;
     const stage::Checkpointer ckpt{path("_checkpoint.h5"), in.output.checkpoint_interval, &metadata, i, st.name};
-    stage::Context c{in,    st, s, out, ckpt, metadata, style, resuming ? &restart->data.run : nullptr,
-                     resuming ? restart->path : std::string()};
+    stage::Context c{in,    st,    s, &out, ckpt, metadata, style, resuming ? &restart->data.run : nullptr,
+                     resuming ? restart->path : std::string(), {}};
     StageReport rep = entry(st.kind).run(c);
     rep.text += fmt::format("  {:<24} {:.2f} s\n", "stage time", clock.seconds());
     reports.push_back(rep);

@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "sim/stages/pack_report.hpp"
 
 #include "particles/psd.hpp"
 
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace p2f::app {
+namespace p2f::sim::stage {
 
 std::string packing_summary(const particles::Packing& p) {
   using namespace particles;
@@ -63,4 +63,4 @@ std::string pack_report(const packing::PackResult& r, const particles::Packing& 
   return out;
 }
 
-}  // namespace p2f::app
+}  // namespace p2f::sim::stage
