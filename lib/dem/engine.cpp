@@ -196,15 +196,14 @@ void DemEngine::set_drag_rate(Real lambda) {
   update_time_step();
 }
 
-Real DemEngine::stable_time_step() const {
-  const Real critical = critical_time_step();
-  // The contacts' frequency is at most omega = sqrt(2) / critical (Gershgorin: a sphere's
-  // stiffness row sums to 2 sum K), where leapfrog with the drag is stable below
-  // L = (2 / omega)(sqrt(1 + zeta^2) - zeta), zeta = lambda / (2 omega). The stable step is
-  // L / sqrt(2): the same margin on the drag as critical keeps on the contacts (it is L / sqrt(2)
-  // without drag), so the automatic step is time_step_safety x that with or without a fluid.
-  const Real zeta = state_.stepping.drag_rate * critical / (2.0 * std::numbers::sqrt2);
+Real stable_time_step(Real critical, Real drag_rate) {
+  const Real zeta = drag_rate * critical / (2.0 * std::numbers::sqrt2);
   return critical * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+
+Real DemEngine::stable_time_step() const {
+  // The automatic step is time_step_safety x this, with or without a fluid.
+  return dem::stable_time_step(critical_time_step(), state_.stepping.drag_rate);
 }
 
 void DemEngine::update_time_step() {

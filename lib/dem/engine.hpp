@@ -46,6 +46,15 @@ struct EnergyBalance {
   Real budget() const { return initial + work_in; }
 };
 
+/// The stable leapfrog step [s] of a contact network whose critical step is `critical` [s], with
+/// velocity-proportional external forces of rate `drag_rate` lambda [1/s] >= 0 applied
+/// explicitly: the contacts' frequency is at most omega = sqrt(2) / critical (Gershgorin: a
+/// sphere's stiffness row sums to 2 sum K), where leapfrog with the drag is stable below
+/// L = (2 / omega)(sqrt(1 + zeta^2) - zeta), zeta = lambda / (2 omega). The result is L / sqrt(2)
+/// = critical (sqrt(1 + zeta^2) - zeta), zeta = lambda critical / (2 sqrt(2)): the same margin on
+/// the drag as critical keeps on the contacts; `critical` itself without drag.
+Real stable_time_step(Real critical, Real drag_rate);
+
 class DemEngine {
  public:
   /// Takes the spheres (reordered along a space-filling order for memory locality; ids are
@@ -116,11 +125,8 @@ class DemEngine {
   /// the automatic time step shrink accordingly.
   void set_drag_rate(Real lambda);
   Real drag_rate() const { return state_.stepping.drag_rate; }
-  /// Critical step with the drag [s]: L / sqrt(2) with omega = sqrt(2) / critical_time_step()
-  /// (the Gershgorin bound of the contacts' frequency), i.e. critical_time_step() x (sqrt(1 +
-  /// zeta^2) - zeta) with zeta = lambda critical / (2 sqrt(2)): the same margin 1 / sqrt(2) on
-  /// the drag's limit as on the contacts'; equal to critical_time_step() without drag (the
-  /// automatic step is time_step_safety x this).
+  /// Critical step with the declared drag [s]: dem::stable_time_step(critical_time_step(),
+  /// drag_rate()) (the automatic step is time_step_safety x this).
   Real stable_time_step() const;
   /// Outward normal force on each wall from outside the DEM, e.g. the fluid pressure [N]; added
   /// to the spheres' force on the wall for its servo and its stress.

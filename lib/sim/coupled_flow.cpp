@@ -187,9 +187,9 @@ void CoupledFlow::adopt(Prepared next, dem::DemEngine& engine) {
   drag_rate_ = next.drag_rate;
   solve_interval_ = coupling_.solve_interval;
   if (solve_interval_ == 0) {  // automatic: lambda k dt <= auto_drag_per_solve at the drag-free step
-    engine.set_drag_rate(0.0);
-    const Real dt0 = engine.params().time_step > 0 ? engine.params().time_step
-                                                   : engine.params().time_step_safety * engine.stable_time_step();
+    const Real dt0 = engine.params().time_step > 0
+                         ? engine.params().time_step
+                         : engine.params().time_step_safety * dem::stable_time_step(engine.critical_time_step(), 0.0);
     const Real k = drag_rate_ > 0 ? std::floor(CouplingParams::auto_drag_per_solve / (drag_rate_ * dt0))
                                   : static_cast<Real>(CouplingParams::max_auto_solve_interval);
     solve_interval_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::min<Real>(k, 1e6)), 1,

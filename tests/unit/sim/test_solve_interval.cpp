@@ -118,3 +118,14 @@ TEST_CASE("coupled step: the stable step keeps the contacts' margin on the drag'
   }
   CHECK(e.stable_time_step() * 1e4 / critical == Approx(std::numbers::sqrt2).epsilon(1e-3));
 }
+
+TEST_CASE("dem: the stable step is a function of the critical step and the drag rate alone", "[dem]") {
+  using p2f::dem::stable_time_step;
+  CHECK(stable_time_step(2e-6, 0.0) == 2e-6);  // no drag: the critical step itself, exactly
+  // lambda critical = 2 sqrt(2) (zeta = 1): sqrt(2) - 1 of the critical step.
+  CHECK(stable_time_step(1e-5, 2.0 * std::numbers::sqrt2 / 1e-5) == Approx(1e-5 * (std::numbers::sqrt2 - 1)).epsilon(1e-14));
+  // A strong drag (zeta >> 1): sqrt(1 + zeta^2) - zeta -> 1 / (2 zeta), the step -> sqrt(2) / lambda.
+  CHECK(stable_time_step(1e-5, 1e9) == Approx(std::numbers::sqrt2 / 1e9).epsilon(1e-6));
+  // Monotone in the drag.
+  CHECK(stable_time_step(1e-5, 1e4) > stable_time_step(1e-5, 1e5));
+}
