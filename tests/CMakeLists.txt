@@ -46,6 +46,7 @@ add_subdirectory(cli)
 
 # The validation study's quick mode (benchmarks/study).
 add_subdirectory(study)
+add_subdirectory(layout)
 
 if(P2F_BUILD_FUZZERS)
   add_subdirectory(fuzz)

@@ -28,11 +28,7 @@ std::string text_report(const PermOptions& o, const lbm::LbmPermeabilityReport& 
   row("porosity", fmt::format("{:.6f} (lattice {:.6f})", m.porosity, r.lattice_porosity));
   row("D* = V_void / S_wetted", fmt::format("{:.6g} m", m.d_star));
   for (const auto& a : r.axes) {
-    out += fmt::format("axis {}:\n", axis_name[a.axis]);
-    row("K", fmt::format("{:.6e} m^2", a.K));
-    row("K*", fmt::format("{:.6g}", a.K_star));
-    row("hydraulic conductivity", fmt::format("{:.6e} m/s", a.hydraulic_conductivity));
-    row("Q_in / Q_out", fmt::format("{:.6e} / {:.6e} m^3/s", a.inflow, a.outflow));
+    out += pfv::axis_text(a.axis, a.K, a.K_star, a.hydraulic_conductivity, a.inflow, a.outflow);
     row("flux balance", fmt::format("{:.2e}", a.solve.flux_balance));
     if (a.dead_nodes > 0) row("closed pockets", fmt::format("{} fluid nodes (no flux; solid for this axis)", a.dead_nodes));
     row("iterations", fmt::format("{} ({}; last relative change {:.2e}, checked every {})", a.solve.iterations,

@@ -134,6 +134,16 @@ constexpr double bimodal_size_ratio = 8.0;
 
 }  // namespace
 
+std::string axis_text(int axis, Real K, Real K_star, Real conductivity, Real q_in, Real q_out) {
+  std::string out = fmt::format("axis {}:\n", axis_names[axis]);
+  auto row = [&out](const std::string& k, const std::string& v) { out += fmt::format("  {:<26} {}\n", k, v); };
+  row("K", fmt::format("{:.6e} m^2", K));
+  row("K*", fmt::format("{:.6g}", K_star));
+  row("hydraulic conductivity", fmt::format("{:.6e} m/s", conductivity));
+  row("Q_in / Q_out", fmt::format("{:.6e} / {:.6e} m^3/s", q_in, q_out));
+  return out;
+}
+
 std::string estimates_text(const std::string& model, const std::vector<Estimate>& estimates, double K_model) {
   std::string out = fmt::format("estimates:                    K [m^2]        K*        {}/estimate\n", model);
   for (const auto& e : estimates)
@@ -151,11 +161,7 @@ std::string report_text(const PermeabilityReport& r) {
   row("D* = V_void / S_wetted", fmt::format("{:.6g} m", m.d_star));
   row("d10 / Sauter diameter", fmt::format("{:.6g} m / {:.6g} m", m.d10, m.sauter_diameter));
   for (const auto& a : r.axes) {
-    out += fmt::format("axis {}:\n", axis_names[a.axis]);
-    row("K", fmt::format("{:.6e} m^2", a.K));
-    row("K*", fmt::format("{:.6g}", a.K_star));
-    row("hydraulic conductivity", fmt::format("{:.6e} m/s", a.hydraulic_conductivity));
-    row("Q_in / Q_out", fmt::format("{:.6e} / {:.6e} m^3/s", a.inflow, a.outflow));
+    out += axis_text(a.axis, a.K, a.K_star, a.hydraulic_conductivity, a.inflow, a.outflow);
     row("mass balance", fmt::format("{:.2e}", a.mass_balance));
     row("solver", a.flow.solver.summary());
     if (a.flow.n_isolated_cells > 0)

@@ -87,6 +87,9 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
                                         const PermeameterParams& permeameter,
                                         const linalg::SolverParams& solver, Progress* progress = nullptr);
 
+/// "axis x:" and the rows K, K*, hydraulic conductivity, Q_in / Q_out (the PFV and LBM reports).
+std::string axis_text(int axis, Real K, Real K_star, Real conductivity, Real q_in, Real q_out);
+
 /// The estimates table, "<model>/estimate" against `K_model` (the PFV and LBM reports).
 std::string estimates_text(const std::string& model, const std::vector<Estimate>& estimates, double K_model);
 
