@@ -107,7 +107,7 @@ int perm(const PermOptions& o, const Context& ctx) {
   const config::Scenario sc = perm_scenario(o);
   if (o.model == "lbm") {
 #ifdef P2F_HAVE_LBM
-    return perm_lbm(o, sc.flow, sc.permeameter, ctx);
+    return perm_lbm(o, sc.flow, sc.permeameter, sc.resolved_yaml, ctx);
 #else
     throw input_error({}, "--model", o.model,
                       "this build has no lattice-Boltzmann model: install the Debian package libplb-dev "

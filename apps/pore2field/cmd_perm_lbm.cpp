@@ -71,7 +71,8 @@ nlohmann::json json_report(const PermOptions& o, const lbm::LbmPermeabilityRepor
   return j;
 }
 
-void write_fields(const std::string& path, const PermOptions& o, const lbm::LbmPermeabilityReport& r) {
+void write_fields(const std::string& path, const PermOptions& o, const lbm::LbmPermeabilityReport& r,
+                  const std::string& resolved_yaml) {
   io::LatticeFields f;
   f.n = r.grid.n;
   f.h = r.grid.h;
@@ -81,17 +82,20 @@ void write_fields(const std::string& path, const PermOptions& o, const lbm::LbmP
     f.fields.push_back({fmt::format("velocity_{}", axis_name[a.axis]), "m/s", 3, a.velocity});
     f.fields.push_back({fmt::format("pressure_{}", axis_name[a.axis]), "Pa", 1, a.pressure});
   }
-  f.configuration = fmt::format(
-      "perm:\n  packing: \"{}\"\n  model: lbm\n  axis: {}\n  walls: {}\n  resolution: {:.17g}\n  viscosity: \"{}\"\n"
-      "  pressure_drop: \"{}\"\n  lbm_tolerance: {:.17g}\n  lbm_tau: {:.17g}\n",
-      o.packing, o.axis, o.walls, o.resolution, o.viscosity, o.pressure_drop, o.lbm_tolerance, o.lbm_tau);
+  f.configuration = resolved_yaml;
+  f.lattice_options = nlohmann::json{{"model", "lbm"},
+                                     {"walls", o.walls},
+                                     {"resolution", o.resolution},
+                                     {"tolerance", o.lbm_tolerance},
+                                     {"tau", o.lbm_tau}}
+                          .dump();
   io::write_lattice_fields(path, f);
 }
 
 }  // namespace
 
 int perm_lbm(const PermOptions& o, const pfv::FlowParams& flow, const pfv::PermeameterParams& permeameter,
-             const Context& ctx) {
+             const std::string& resolved_yaml, const Context& ctx) {
   lbm::start_parallel_runtime();
   const bool main_rank = lbm::world_rank() == 0;
   if (!main_rank) spdlog::set_level(spdlog::level::warn);
@@ -116,7 +120,7 @@ int perm_lbm(const PermOptions& o, const pfv::FlowParams& flow, const pfv::Perme
       spdlog::warn("perm lbm: axis {}: not converged after {} iterations (relative change {:.2e}, flux balance "
                    "{:.2e})", axis_name[a.axis], a.solve.iterations, a.solve.relative_change, a.solve.flux_balance);
   if (!main_rank) return 0;
-  if (!o.output.empty()) write_fields(o.output, o, r);
+  if (!o.output.empty()) write_fields(o.output, o, r, resolved_yaml);
   if (o.json) fmt::print("{}\n", json_report(o, r, read_s).dump(2));
   else fmt::print("{}", text_report(o, r, read_s));
   return r.axes.empty() || std::all_of(r.axes.begin(), r.axes.end(), [](const auto& a) { return a.solve.converged; }) ? 0 : 1;

@@ -8,8 +8,9 @@
 namespace p2f::app {
 
 /// Runs on every MPI rank (`mpirun -np P pore2field perm ... --model lbm`); rank 0 prints and
-/// writes files.
+/// writes files. `flow` and `permeameter` come from the command's scenario (its options read as
+/// scenario keys), `resolved_yaml` is that scenario, stored with the fields.
 int perm_lbm(const PermOptions& o, const pfv::FlowParams& flow, const pfv::PermeameterParams& permeameter,
-             const Context& ctx);
+             const std::string& resolved_yaml, const Context& ctx);
 
 }  // namespace p2f::app

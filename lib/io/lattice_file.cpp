@@ -23,6 +23,8 @@ void write_lattice_fields(const std::string& path, const LatticeFields& f) {
       detail::write_doubles(file.get(), "spacing", &f.h, {1}, "m");
       detail::write_int64s(file.get(), "nodes", f.n.data(), {3}, "1");
       if (!f.configuration.empty()) detail::write_string_dataset(file.get(), "configuration", f.configuration);
+      if (!f.lattice_options.empty())
+        detail::write_string_dataset(file.get(), "lattice_options", f.lattice_options);
       if (f.solid.size() == nodes) detail::write_int64s(file.get(), "solid", f.solid.data(), grid, "1");
       for (const auto& field : f.fields) {
         detail::Shape shape = grid;

@@ -25,7 +25,8 @@ struct LatticeFields {
   Vec3 origin = Vec3::Zero();              ///< Lattice corner [m]; node centres at origin + (i + 1/2) h.
   std::vector<std::int64_t> solid;         ///< 1 on solid nodes.
   std::vector<LatticeField> fields;
-  std::string configuration;               ///< The resolved options (YAML), stored as a string.
+  std::string configuration;               ///< The resolved scenario (YAML), stored as a string.
+  std::string lattice_options;             ///< The lattice's own options (JSON), stored as a string.
 };
 
 /// Writes `path` (HDF5, atomically) and `<stem>.xdmf` beside it.
