@@ -228,7 +228,18 @@ YAML
     run_p2f 2 perm s.txt --axis w
     contains "--axis"
     run_p2f 2 perm s.txt --solver lu
-    contains "--solver" ;;
+    contains "--solver"
+    # One rule for quantities on the command line and in YAML: a plain number is SI, and an
+    # error names the option, the scenario key, the value and the rule.
+    run_p2f 2 perm s.txt --viscosity -1
+    contains "--viscosity: flow.viscosity = -1 (must be > 0)"
+    run_p2f 2 perm s.txt --dp "2 m"
+    contains "--dp: permeameter.pressure_drop = 2 m (expected a pressure"
+    run_p2f 0 perm s.txt --viscosity 2e-3 --dp 10 --json
+    /usr/bin/python3 -c "import json,sys; a=json.loads(sys.argv[1])['axes'][0]; b=json.loads(sys.argv[2])['axes'][0]; assert a['Q_in'] > 0 and abs(a['Q_in'] / b['Q_in'] - 1) < 1e-12, (a, b)" \
+      "$("$bin" -q perm s.txt --viscosity 2e-3 --dp 10 --json)" \
+      "$("$bin" -q perm s.txt --viscosity "2 mPa*s" --dp "10 Pa" --json)" \
+      || fail "a plain SI number and the same quantity with units gave different flows" ;;
   perm_lbm_json_and_fields)
     # One sphere in a unit box: the sc unit cell between slip walls (docs/lbm.md).
     printf '# box 0 0 0 1 1 1\n0.5 0.5 0.5 0.3\n' > sc.txt
