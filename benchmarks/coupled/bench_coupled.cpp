@@ -1,7 +1,10 @@
 /// \file Coupled DEM-PFV step cost against a dry DEM step on the same dense packing.
 ///
-///   bench_coupled <packing.txt|.h5> <steps> <threads> [viscosity] [solve_interval (0: automatic)]
-///                 [coupling threads (1, or 2: contacts beside the solve)]
+///   bench_coupled <packing.txt|.h5> <steps> <threads> [viscosity (1e-3 Pa s)]
+///                 [solve_interval (0: automatic)] [coupling threads (1, or 2: contacts beside the solve)]
+///
+/// Arguments are parsed by CLI11 (--help lists them); a missing or malformed one is an error
+/// (exit code 2).
 ///
 /// Loads the packing (e.g. benchmarks/results/packings/dem_<kind>_<n>.txt from bench_dem make),
 /// builds a DemEngine (E = 1e7, alpha = 0.5, friction 30 deg, density 2500, fixed frictionless
@@ -20,6 +23,7 @@
 #include "io/packing_file.hpp"
 #include "sim/coupled_flow.hpp"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -31,19 +35,32 @@
 using namespace p2f;
 
 int main(int argc, char** argv) {
-  if (argc < 4) {
-    fmt::print(stderr, "usage: bench_coupled <packing> <steps> <threads> [viscosity]\n");
+  std::string packing_path;
+  long steps = 0;
+  int threads = 1;
+  pfv::FlowParams flow;
+  sim::CouplingParams cp;
+  CLI::App app{"bench_coupled: cost of a coupled DEM-PFV step against a dry DEM step on the same packing;\n"
+               "one CSV line on stdout (header with P2F_BENCH_HEADER=1)"};
+  app.add_option("packing", packing_path, "Packing file (.txt or .h5)")->required()->check(CLI::ExistingFile);
+  app.add_option("steps", steps, "Timed steps, dry and coupled")->required();
+  app.add_option("threads", threads, "DEM threads")->required();
+  app.add_option("viscosity", flow.viscosity, "Fluid viscosity [Pa s]")->capture_default_str();
+  app.add_option("solve_interval", cp.solve_interval, "Steps between pressure solves (0: automatic)")
+      ->capture_default_str();
+  app.add_option("coupling_threads", cp.threads, "Coupling threads (1, or 2: contacts beside the solve)")
+      ->capture_default_str();
+  app.footer("Environment: P2F_BENCH_HEADER (set: print the CSV header first)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
     return 2;
   }
   spdlog::set_level(spdlog::level::warn);
-  const particles::Packing p = io::read_packing_any(argv[1]);
-  const long steps = std::stol(argv[2]);
-  const int threads = std::stoi(argv[3]);
-  pfv::FlowParams flow;
-  if (argc > 4) flow.viscosity = std::stod(argv[4]);
-  sim::CouplingParams cp;
-  if (argc > 5) cp.solve_interval = std::stol(argv[5]);
-  if (argc > 6) cp.threads = std::stoi(argv[6]);
+  const particles::Packing p = io::read_packing_any(packing_path);
   // The cost between remeshes: no remesh during the timed steps (a remesh costs first_mesh_s;
   // the 200 000 packing's seam relaxes by more than the default tolerance within 30 steps).
   cp.remesh_displacement = 1e9;

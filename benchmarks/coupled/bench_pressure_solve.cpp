@@ -12,6 +12,8 @@
 /// sweeps_us: the fastest round's mean time inside the solver (SolveReport::solve_s).
 /// Timing with OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1. The floor of the sweeps: two reads of
 /// factor_mb at the rate bench_stream reports for that size.
+/// Arguments are parsed by CLI11 (--help lists them); a missing or malformed one is an error
+/// (exit code 2).
 
 #include "core/timer.hpp"
 #include "io/packing_file.hpp"
@@ -19,6 +21,7 @@
 #include "pfv/pore_geometry.hpp"
 #include "triangulation/triangulate.hpp"
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -30,15 +33,26 @@
 using namespace p2f;
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    fmt::print(stderr, "usage: bench_pressure_solve <packing> [solves] [rounds]\n");
+  std::string packing_path;
+  long solves = 2000;
+  long rounds = 5;
+  int threads = 1;
+  CLI::App app{"bench_pressure_solve: the per-step pressure solve of a coupled run alone, on the packing's pore mesh;\n"
+               "one CSV line (with its header) on stdout"};
+  app.add_option("packing", packing_path, "Packing file (.txt or .h5)")->required()->check(CLI::ExistingFile);
+  app.add_option("solves", solves, "Solves per round")->capture_default_str();
+  app.add_option("rounds", rounds, "Timed rounds")->capture_default_str();
+  app.add_option("threads", threads, "Threads of the OpenMP team the solves run in")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
     return 2;
   }
   spdlog::set_level(spdlog::level::warn);
-  const particles::Packing p = io::read_packing_any(argv[1]);
-  const long solves = argc > 2 ? std::stol(argv[2]) : 2000;
-  const long rounds = argc > 3 ? std::stol(argv[3]) : 5;
-  const int threads = argc > 4 ? std::stoi(argv[4]) : 1;
+  const particles::Packing p = io::read_packing_any(packing_path);
   const triangulation::PoreMesh mesh = triangulation::triangulate(p);
   const pfv::FlowParams params;
   const pfv::PoreGeometry geometry = pfv::compute_pore_geometry(mesh, p.spheres, params);

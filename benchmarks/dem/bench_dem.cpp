@@ -17,6 +17,8 @@
 ///       integration, stability checks, rebuilds) on stderr: a second, separate timed run, so the
 ///       CSV number is not disturbed by the timers.
 /// kind is taken from the file name (dem_<kind>_<n>.txt -> <kind>).
+/// Arguments are parsed by CLI11 (bench_dem --help, bench_dem make --help, bench_dem time --help
+/// list them); a missing or malformed one is an error (exit code 2).
 
 #include "core/timer.hpp"
 #include "dem/engine.hpp"
@@ -26,6 +28,7 @@
 #include "particles/loose_cloud.hpp"
 #include "particles/psd.hpp"
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -192,17 +195,45 @@ int time_run(const std::string& path, long steps, int threads, long warmup) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string mode = argc > 1 ? argv[1] : "";
+  CLI::App app{"bench_dem: DEM throughput benchmark on dense static packings (CSV on stdout)"};
+  app.require_subcommand(1);
+
+  std::string make_kind, make_out;
+  long make_n = 0;
+  unsigned long make_seed = 1;
+  CLI::App* make_cmd = app.add_subcommand("make", "Make a dense, mechanically stable packing and write it as `x y z r` text");
+  make_cmd->add_option("kind", make_kind, "Size distribution")->required()->check(CLI::IsMember({"mono", "bi"}));
+  make_cmd->add_option("N", make_n, "Number of spheres")->required();
+  make_cmd->add_option("out", make_out, "Packing file to write (.txt)")->required();
+  make_cmd->add_option("seed", make_seed, "Seed of the loose cloud")->capture_default_str();
+
+  std::string time_path;
+  long time_steps = 0;
+  int time_threads = 1;
+  long time_warmup = 50;
+  CLI::App* time_cmd = app.add_subcommand("time", "Time DEM steps on a packing");
+  time_cmd->add_option("packing", time_path, "Packing file (.txt, dem_<kind>_<n>.txt)")->required()->check(CLI::ExistingFile);
+  time_cmd->add_option("steps", time_steps, "Timed steps")->required();
+  time_cmd->add_option("threads", time_threads, "DEM threads")->required();
+  time_cmd->add_option("warmup", time_warmup, "Untimed steps before the timed ones")->capture_default_str();
+
+  app.footer("Environment: P2F_BENCH_HEADER (set: print the CSV header first); make: P2F_TARGET (target porosity),\n"
+             "P2F_THREADS, P2F_MAX_OVERLAP, P2F_FRICTION_FACTOR, P2F_STRESS, P2F_CLOUD_POROSITY; time: P2F_DT (time step),\n"
+             "P2F_BENCH_PHASES (set: time the phases of a step on stderr)");
   try {
-    if (mode == "make" && argc >= 5)
-      return make(argv[2], std::atol(argv[3]), argv[4], argc > 5 ? std::strtoul(argv[5], nullptr, 10) : 1);
-    if (mode == "time" && argc >= 5)
-      return time_run(argv[2], std::atol(argv[3]), std::atoi(argv[4]), argc > 5 ? std::atol(argv[5]) : 50);
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    if (*make_cmd) return make(make_kind, make_n, make_out, make_seed);
+    if (*time_cmd) return time_run(time_path, time_steps, time_threads, time_warmup);
   } catch (const std::exception& ex) {
     fmt::print(stderr, "bench_dem: {}\n", ex.what());
     return 1;
   }
-  fmt::print(stderr, "usage: bench_dem make <mono|bi> <N> <out.txt> [seed]\n"
-                     "       bench_dem time <packing.txt> <steps> <threads> [warmup]\n");
   return 2;
 }

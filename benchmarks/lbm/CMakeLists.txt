@@ -1,4 +1,4 @@
 add_executable(bench_lbm_sc sc_arrays.cpp)
-target_link_libraries(bench_lbm_sc PRIVATE p2f::lbm)
+target_link_libraries(bench_lbm_sc PRIVATE p2f::lbm CLI11::CLI11)
 target_include_directories(bench_lbm_sc PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/lbm)
 p2f_apply_common(bench_lbm_sc)

@@ -2,12 +2,13 @@
 /// each solid fraction and lattice size, the sphere centre at several sub-node offsets (the
 /// staircase of a single sphere depends on where it falls; their mean converges smoothly).
 ///   bench_lbm_sc [--sizes 16,24,32,48] [--offsets 4] [--tau 3] > sc.csv
+/// Options are parsed by CLI11 (--help lists them); an unknown or malformed one is an error
+/// (exit code 2).
 #include "lbm_cases.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -18,13 +19,21 @@ int main(int argc, char** argv) {
   std::vector<long> sizes{16, 24, 32, 48};
   int offsets = 4;
   double tau = 3.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--sizes")) {
-      sizes.clear();
-      std::stringstream ss(argv[i + 1]);
-      for (std::string t; std::getline(ss, t, ',');) sizes.push_back(std::stol(t));
-    } else if (!std::strcmp(argv[i], "--offsets")) offsets = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--tau")) tau = std::atof(argv[i + 1]);
+  CLI::App app{"bench_lbm_sc: simple cubic arrays by the lattice-Boltzmann model against Zick & Homsy (1982);\n"
+               "one CSV row per solid fraction, lattice size and offset on stdout"};
+  app.add_option("--sizes", sizes, "Lattice sizes (nodes along the unit cell's edge), comma-separated")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->capture_default_str();
+  app.add_option("--offsets", offsets, "Sub-node offsets of the sphere centre along the diagonal")->capture_default_str();
+  app.add_option("--tau", tau, "Relaxation time")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
   }
   start_parallel_runtime();
   if (world_rank() == 0)

@@ -11,6 +11,8 @@
 /// growth over create + analyse + factorise, both backends), peak_rss_bytes (process so far),
 /// setup_cpu_s / solve_cpu_s (process CPU time, all threads [s]). A progress line per solve
 /// goes to stderr. reference_2core.csv / .json: a run on the 2-core reference machine.
+/// Options are parsed by CLI11 (--help lists them); an unknown or malformed one is an error
+/// (exit code 2).
 
 #include "core/build_info.hpp"
 #include "core/provenance.hpp"
@@ -19,17 +21,18 @@
 #include "linalg/model_problems.hpp"
 #include "linalg/spd_solver.hpp"
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <fmt/os.h>
+#include <nlohmann/json.hpp>
 
 #include <malloc.h>
 
 #include <algorithm>
-#include <cstdio>
+#include <cerrno>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
+#include <system_error>
 #include <time.h>
 #include <unistd.h>
 #include <vector>
@@ -64,38 +67,25 @@ double cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> parts;
-  std::stringstream in(text);
-  for (std::string part; std::getline(in, part, ',');) parts.push_back(part);
-  return parts;
-}
-
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string key = argv[i], value = argv[i + 1];
-    if (key == "--sizes") {
-      o.sizes.clear();
-      for (const auto& s : split(value)) o.sizes.push_back(static_cast<std::int64_t>(std::stod(s)));
-    } else if (key == "--solvers") {
-      o.solvers.clear();
-      for (const auto& s : split(value)) o.solvers.push_back(solver_kind_from_string(s));
-    } else if (key == "--tolerance") {
-      o.tolerance = std::stod(value);
-    } else if (key == "--threads") {
-      o.threads = std::stoi(value);
-    } else if (key == "--solves") {
-      o.solves = std::stoi(value);
-    } else if (key == "--csv") {
-      o.csv = value;
-    } else if (key == "--json") {
-      o.json = value;
-    } else {
-      throw InputError(fmt::format("bench_linalg: unknown option {}", key));
-    }
-  }
-  return o;
+/// The options (CLI11): fill `o`, and `sizes` / `solvers` that main converts into it.
+void add_options(CLI::App& app, Options& o, std::vector<double>& sizes, std::vector<std::string>& solvers) {
+  app.add_option("--sizes", sizes, "Points of the PFV-like systems (e.g. 1e4,1e5), comma-separated")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->capture_default_str();
+  std::vector<std::string> kinds;
+  for (const SolverKind kind : {SolverKind::automatic, SolverKind::cholmod, SolverKind::amg_cg})
+    kinds.emplace_back(to_string(kind));
+  app.add_option("--solvers", solvers, "Solvers to time, comma-separated")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->check(CLI::IsMember(kinds))
+      ->capture_default_str();
+  app.add_option("--tolerance", o.tolerance, "Relative residual of the iterative solvers")->capture_default_str();
+  app.add_option("--threads", o.threads, "Solver threads (SolverParams::threads; 0: automatic)")->capture_default_str();
+  app.add_option("--solves", o.solves, "Cold solves per system; the fastest is reported")->capture_default_str();
+  app.add_option("--csv", o.csv, "CSV file to write (default: stdout)");
+  app.add_option("--json", o.json, "JSON metadata file to write (commit, host, BLAS, threads)");
 }
 
 constexpr const char* csv_header =
@@ -151,21 +141,47 @@ void warm_up_amg() {
 void write_json(const Options& o, int argc, char** argv) {
   const Provenance p = Provenance::current(argc, argv);
   const BackendInfo info = backend_info();
-  auto out = fmt::output_file(o.json);
-  out.print(
-      "{{\n  \"benchmark\": \"linalg\",\n  \"version\": \"{}\",\n  \"git_commit\": \"{}\",\n"
-      "  \"command_line\": \"{}\",\n  \"date\": \"{}\",\n  \"host\": \"{}\",\n"
-      "  \"cores\": {},\n  \"blas\": \"{}\",\n  \"blas_threads\": {},\n"
-      "  \"cholmod\": \"{}\",\n  \"hypre\": \"{}\",\n  \"relative_tolerance\": {}\n}}\n",
-      p.version, p.git_commit, p.command_line, p.date, p.host, sysconf(_SC_NPROCESSORS_ONLN),
-      info.blas_config, info.blas_threads, info.cholmod_version, info.hypre_version, o.tolerance);
+  nlohmann::ordered_json j;
+  j["benchmark"] = "linalg";
+  j["version"] = p.version;
+  j["git_commit"] = p.git_commit;
+  j["command_line"] = p.command_line;
+  j["date"] = p.date;
+  j["host"] = p.host;
+  j["cores"] = sysconf(_SC_NPROCESSORS_ONLN);
+  j["blas"] = info.blas_config;
+  j["blas_threads"] = info.blas_threads;
+  j["cholmod"] = info.cholmod_version;
+  j["hypre"] = info.hypre_version;
+  j["relative_tolerance"] = o.tolerance;
+  std::ofstream out(o.json);
+  if (!out) throw std::system_error(errno, std::generic_category(), fmt::format("cannot open file {}", o.json));
+  out << j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << '\n';
+  if (!out.flush()) throw std::system_error(errno, std::generic_category(), fmt::format("cannot write {}", o.json));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  Options o;
+  std::vector<double> sizes(o.sizes.begin(), o.sizes.end());
+  std::vector<std::string> solvers;
+  for (const SolverKind kind : o.solvers) solvers.emplace_back(to_string(kind));
+  CLI::App app{"bench_linalg: cost of the SPD solvers on PFV-shaped systems; one CSV row per (size, solver)"};
+  add_options(app, o, sizes, solvers);
   try {
-    const Options o = parse(argc, argv);
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    o.sizes.clear();
+    for (const double n : sizes) o.sizes.push_back(static_cast<std::int64_t>(n));
+    o.solvers.clear();
+    for (const auto& s : solvers) o.solvers.push_back(solver_kind_from_string(s));
     std::ofstream file;
     if (!o.csv.empty()) file.open(o.csv);
     std::ostream& csv = o.csv.empty() ? std::cout : file;

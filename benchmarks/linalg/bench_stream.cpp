@@ -5,11 +5,14 @@
 /// Usage: bench_stream [bytes ...]       (default: 0.8e6 1.6e6 3.2e6 6.4e6 32e6)
 /// Prints one CSV row per size: bytes, microseconds per pass, GB/s. Two passes over a factor of
 /// B bytes (the forward and the backward sweep) cannot take less than 2 B / rate.
+/// Arguments are parsed by CLI11 (--help describes them); a malformed one is an error (exit
+/// code 2).
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <vector>
 
 namespace {
@@ -29,7 +32,16 @@ double lane_sum(const double* a, std::size_t n) {
 
 int main(int argc, char** argv) {
   std::vector<double> sizes;
-  for (int i = 1; i < argc; ++i) sizes.push_back(std::atof(argv[i]));
+  CLI::App app{"bench_stream: how fast one core reads a buffer of each size; one CSV row per size"};
+  app.add_option("bytes", sizes, "Buffer sizes [bytes] (default: 0.8e6 1.6e6 3.2e6 6.4e6 32e6)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
   if (sizes.empty()) sizes = {0.8e6, 1.6e6, 3.2e6, 6.4e6, 32e6};
   fmt::print("bytes,us_per_pass,gb_per_s\n");
   for (const double bytes : sizes) {

@@ -1,7 +1,13 @@
 /// \file Permeability benchmark: one packing per process (so that the peak memory is the
 /// case's own), every phase timed, the floors measured beside it, one CSV row on stdout.
 ///
-///   bench_perm <kind: mono|bi> <n> [seed] [solver: auto|cholmod|amg] [packing.txt to write]
+///   bench_perm <kind: mono|bi> <n> [seed (1)] [solver: auto|cholmod|amg (auto)] [packing.txt]
+///              [header]
+///
+/// packing.txt is read when it exists (generate_s is then 0), else the packing is generated and
+/// written there. A sixth argument (any value), or P2F_BENCH_HEADER set, prints the CSV header
+/// before the row. Arguments are parsed by CLI11 (--help lists them); a missing or malformed one
+/// is an error (exit code 2).
 ///
 /// The packings are dense random ones made by overlap relaxation (dense_packing.hpp); the
 /// bi-disperse kind has the paper's size ratio (0.50-0.63 mm and 2.80-3.15 mm, M = 0.3).
@@ -13,6 +19,7 @@
 #include "pfv/permeability.hpp"
 #include "triangulation/triangulate.hpp"
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include <cstdlib>
@@ -22,14 +29,32 @@
 using namespace p2f;
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    fmt::print(stderr, "usage: bench_perm mono|bi N [seed] [auto|cholmod|amg] [packing.txt]\n");
+  std::string kind;
+  long n = 0;
+  unsigned long seed = 1;
+  std::string solver_name = "auto";
+  std::string packing_path;
+  std::string header;
+  CLI::App app{"bench_perm: permeability of one dense packing, every phase timed; one CSV row on stdout"};
+  app.add_option("kind", kind, "Size distribution: mono or bi")->required()->check(CLI::IsMember({"mono", "bi"}));
+  app.add_option("n", n, "Number of spheres")->required();
+  app.add_option("seed", seed, "Seed of the packing")->capture_default_str();
+  app.add_option("solver", solver_name, "Linear solver")->check(CLI::IsMember({"auto", "cholmod", "amg"}))->capture_default_str();
+  CLI::Option* packing_opt =
+      app.add_option("packing", packing_path, "Packing file (.txt): read when it exists, else generated and written there");
+  CLI::Option* header_opt =
+      app.add_option("header", header, "Any value: print the CSV header first (as P2F_BENCH_HEADER=1 does)");
+  app.footer("Environment: P2F_BENCH_HEADER (set: print the CSV header first)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
     return 2;
   }
-  const std::string kind = argv[1];
-  const long n = std::atol(argv[2]);
-  const unsigned long seed = argc > 3 ? std::strtoul(argv[3], nullptr, 10) : 1;
-  const std::string solver_name = argc > 4 ? argv[4] : "auto";
+  const bool packing_given = packing_opt->count() > 0;
+  const bool print_header = header_opt->count() > 0;
 
   particles::PsdParams psd;
   bench::DensePackingParams dp;
@@ -51,14 +76,14 @@ int main(int argc, char** argv) {
   Stopwatch clock;
   bench::DensePacking dense;
   double generate_s = 0;
-  if (argc > 5 && std::filesystem::exists(argv[5])) {
-    dense.packing = io::read_packing_text(argv[5]);
+  if (packing_given && std::filesystem::exists(packing_path)) {
+    dense.packing = io::read_packing_text(packing_path);
     dense.porosity = particles::porosity(dense.packing);
     dense.worst_overlap = -1;  // not measured for a packing read back
   } else {
     dense = bench::make_dense_packing(psd, dp);
     generate_s = clock.seconds();
-    if (argc > 5) io::write_packing_text(argv[5], dense.packing);
+    if (packing_given) io::write_packing_text(packing_path, dense.packing);
   }
 
   linalg::SolverParams solver;
@@ -76,7 +101,7 @@ int main(int argc, char** argv) {
   const auto& a = r.axes.front();
   const auto& e = r.estimates;  // Schlichter, Terzaghi-Peck, Kozeny-Carman, van der Hoef
   const auto& t = r.times;
-  if (argc > 6 || std::getenv("P2F_BENCH_HEADER"))
+  if (print_header || std::getenv("P2F_BENCH_HEADER"))
     fmt::print("kind,n,seed,porosity,worst_overlap,n_hidden,n_cells,n_pores,solver,generate_s,"
                "triangulate_s,bare_cgal_s,geometry_s,assemble_s,analyse_s,factorise_s,solve_s,"
                "fluxes_s,perm_total_s,floor_s,peak_rss_mb,K,K_star,mass_balance,iterations,"

@@ -29,12 +29,17 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace p2f::sim {
 
 /// What a stage reports (one block of the run's summary).
 struct StageReport {
+  StageReport() = default;
+  StageReport(std::string stage, std::string lines, Status outcome)
+      : name(std::move(stage)), text(std::move(lines)), status(std::move(outcome)) {}
+
   std::string name;
   std::string text;   ///< Lines for the terminal.
   Status status;
