@@ -5,7 +5,7 @@
 # its permeability, and compares settlement and pore pressures with Terzaghi's solution
 # (c_v = K M / mu). Writes p2f_out/oedometer_consolidate.csv (plot: scripts/plot_terzaghi.py).
 #
-#   pore2field run config/oedometer.yaml      # about 2 minutes on 2 cores
+#   pore2field run config/oedometer.yaml      # about 20 s on 2 cores
 #
 # A viscous fluid (0.5 Pa s) makes the consolidation (~0.03 s) long against the sample's
 # inertial time (~3e-4 s): with water the fluid would drain within a few elastic wave transits

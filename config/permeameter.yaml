@@ -1,9 +1,9 @@
-# pore2field example scenario: 2000 spheres of the paper's bi-disperse mixture (M = 0.3),
-# packed by growth and lubrication to a porosity of 0.37.
+# pore2field example scenario: 3000 spheres of the paper's bi-disperse mixture (M = 0.3),
+# packed by growth and lubrication to a porosity of 0.37, then the permeameter along x, y, z.
 #
-#   pore2field validate config/default.yaml             # check it
-#   pore2field validate --resolved config/default.yaml  # every setting, defaults filled in
-#   pore2field run config/default.yaml
+#   pore2field validate config/permeameter.yaml             # check it
+#   pore2field validate --resolved config/permeameter.yaml  # every setting, defaults filled in
+#   pore2field run config/permeameter.yaml
 #
 # Every key, its unit, default and allowed range: docs/config.md. Quantities take units
 # ("0.5 mm", "2.8e-3 m"); a plain number is in SI units.
@@ -48,4 +48,4 @@ stages:                       # run in this order (docs/config.md, "stages")
 output:
   directory: p2f_out          # created when missing
   name: permeameter           # files p2f_out/permeameter.h5, .xdmf, _packing.h5, ...
-  write_text: true            # also default_packing.txt (x y z r per line)
+  write_text: true            # also permeameter_packing.txt (x y z r per line)
