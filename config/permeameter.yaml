@@ -28,11 +28,11 @@ material:                     # glass beads, soft contacts (sigma / E = 1e-3 at 
   stiffness_ratio: 0.5        # K_t / K_n
   friction_angle: 30 deg      # the packer's initial friction, restored at the end
 
-pack:                         # growth and lubrication (docs/MODEL.md section 2)
+pack:                         # growth and lubrication (docs/model.md section 2)
   target_porosity: 0.37
   target_stress: 10 kPa       # mean stress held while the friction decreases
 
-flow:                         # the pore fluid (docs/MODEL.md sections 3-5)
+flow:                         # the pore fluid (docs/model.md sections 3-5)
   viscosity: 1 mPa*s          # water
 
 permeameter:                  # pressure drop between the min and max faces of each axis

@@ -3,7 +3,7 @@
 /// overlap relaxation (no dynamics): a loose random cloud is grown step by step and after each
 /// growth step the overlaps are removed by moving the spheres apart (collective
 /// rearrangement, as in Jodrey & Tory 1985). Honest and quick, but not mechanically stable:
-/// the real packer (growth and lubrication by DEM, docs/MODEL.md section 2) replaces it.
+/// the real packer (growth and lubrication by DEM, docs/model.md section 2) replaces it.
 
 #include "particles/packing.hpp"
 #include "particles/psd.hpp"

@@ -14,7 +14,7 @@
 # settlement, coupled steps, coupled wall time, steps/s, remeshes.
 # Terzaghi errors: benchmarks/reference/terzaghi_compare.py on the CSV.
 #
-# Model, chosen to match pore2field's (docs/MODEL.md section 1, docs/dem.md, docs/coupling.md):
+# Model, chosen to match pore2field's (docs/model.md section 1, docs/dem.md, docs/coupling.md):
 #   FrictMat young=E=10 MPa, poisson=0.5 (= K_t/K_n in Ip2_FrictMat_FrictMat_FrictPhys),
 #   frictionAngle=30 deg, density=2500 kg/m^3. Ip2_FrictMat_FrictMat_FrictPhys gives
 #   K_n = 2 E1 R1 E2 R2 / (E1 R1 + E2 R2) = 2 E R_i R_j / (R_i + R_j) for one material: pore2field's

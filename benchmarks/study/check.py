@@ -50,7 +50,7 @@ def main():
     # The solve's imbalance is the sum of the solver's residuals: 1e-9 covers AMG-CG at 1e-13.
     check(len(r5) == len(r4) and all(num(r, 'mass_balance') < 1e-9 and num(r, 'K') > 0 for r in r5),
           'fig5: K > 0 and mass balance < 1e-9 for every M')
-    # Kozeny-Carman, K = n^3 / (5 S_v^2 (1 - n)^2) with S_v = 6 / d_Sauter (docs/MODEL.md
+    # Kozeny-Carman, K = n^3 / (5 S_v^2 (1 - n)^2) with S_v = 6 / d_Sauter (docs/model.md
     # section 5); 1e-5 covers the CSV's 6 significant digits.
     def kc(r):
         n, sv = num(r, 'perm_porosity'), 6 / num(r, 'sauter')

@@ -25,7 +25,7 @@ bool parse_contact_law(const std::string& name, ContactLawKind& kind);
 /// Every law's name, indexed by the enum's value (for the state files).
 const std::vector<std::string>& enum_names(ContactLawKind);
 
-/// Linear elastic normal spring and incremental tangential spring (docs/MODEL.md section 1,
+/// Linear elastic normal spring and incremental tangential spring (docs/model.md section 1,
 /// eq. 1-3): K_n = 2 E R_i R_j / (R_i + R_j), F_n = K_n d, K_t = alpha K_n.
 struct LinearSpringLaw {
   /// Normal stiffness of a sphere-sphere contact [N/m] (eq. 3).

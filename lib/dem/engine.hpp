@@ -1,5 +1,5 @@
 #pragma once
-/// \file The DEM engine: spheres in a box of six walls, stepped by leapfrog (docs/MODEL.md
+/// \file The DEM engine: spheres in a box of six walls, stepped by leapfrog (docs/model.md
 /// section 1).
 ///
 /// One step: (re)build the Verlet lists if some sphere moved or grew by the margin; contact
@@ -114,7 +114,7 @@ class DemEngine {
 
   /// Time step in use [s].
   Real time_step() const { return state_.stepping.time_step; }
-  /// Critical time step of the current contact network [s] (docs/MODEL.md section 1):
+  /// Critical time step of the current contact network [s] (docs/model.md section 1):
   /// min_i min(sqrt(m_i / sum K_n), sqrt(I_i / sum K_t l^2)) over spheres with contacts, or the
   /// P-wave estimate min_i R_i sqrt(rho / E) when there are none.
   Real critical_time_step() const;

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Measures of the DEM state (docs/MODEL.md section 1): unbalanced force, coordination,
+/// \file Measures of the DEM state (docs/model.md section 1): unbalanced force, coordination,
 /// energies, porosity, the Love-Weber stress tensor and the wall stresses.
 
 #include "core/box_faces.hpp"

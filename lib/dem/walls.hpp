@@ -1,6 +1,6 @@
 #pragma once
 /// \file The six walls of the box: fixed, moving at an imposed velocity, or servo-controlled to a
-/// target normal stress (docs/MODEL.md section 1).
+/// target normal stress (docs/model.md section 1).
 ///
 /// Each wall is a plane normal to its axis; only its coordinate moves. Velocities are along the
 /// wall's OUTWARD normal (a positive velocity opens the box). Stresses are compressive positive:

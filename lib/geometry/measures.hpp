@@ -1,5 +1,5 @@
 #pragma once
-/// \file Pure geometric measures used by the pore model (docs/MODEL.md section 3): solid
+/// \file Pure geometric measures used by the pore model (docs/model.md section 3): solid
 /// angles, triangle and tetrahedron measures, disc-polygon intersection, power centres.
 
 #include "core/types.hpp"

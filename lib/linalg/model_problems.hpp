@@ -1,5 +1,5 @@
 #pragma once
-/// \file Model SPD systems with the structure of the PFV pressure system (docs/MODEL.md
+/// \file Model SPD systems with the structure of the PFV pressure system (docs/model.md
 /// section 4), for tests and benchmarks of the solvers. All quantities are dimensionless:
 /// unit grid spacing, unit cube, conductance-like weights [-].
 ///

@@ -17,7 +17,7 @@
 /// larger supernodes), but once the factor exists a direct solve is 10-15 times
 /// cheaper than an AMG-CG solve: with the pattern analysed once per mesh, a factorisation pays
 /// for itself after about 3 solves up to 3e5 unknowns, 7 at 1e6. It also gives residuals of
-/// 1e-15, i.e. mass balance to round-off (docs/MODEL.md section 4), whatever the conductance
+/// 1e-15, i.e. mass balance to round-off (docs/model.md section 4), whatever the conductance
 /// contrast, and certifies singularity. Up to 2e5 unknowns (about 30 000 particles) the first
 /// analysis + factorisation stays under ~4 s and ~200 MB, so the direct backend is the
 /// default there; beyond, memory and factorisation time grow superlinearly (1.5 GB and ~24 s

@@ -1,7 +1,7 @@
 #pragma once
 /// \file Sparse symmetric positive definite (SPD) solvers behind one interface.
 ///
-/// Solves A x = b for the pore pressure system of docs/MODEL.md section 4
+/// Solves A x = b for the pore pressure system of docs/model.md section 4
 /// (sum_j g_ij (p_i - p_j) + beta_i p_i = q_i, Dirichlet pores eliminated), an SPD M-matrix
 /// once every connected cluster touches an imposed pressure.
 ///

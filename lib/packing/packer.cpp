@@ -167,7 +167,7 @@ class Packer {
   }
 
   /// Growth stage: a snapshot every growth_snapshot_interval steps; every stage: the growth law
-  /// (docs/MODEL.md section 2) once per growth interval.
+  /// (docs/model.md section 2) once per growth interval.
   void grow() {
     if (stage_ == growth && e_.step_count() % growth_snapshot_interval == 0) {
       saved_.push_back({e_.snapshot(), growth_factor_, goal_reached_});
@@ -175,8 +175,9 @@ class Packer {
     }
     if (e_.step_count() % params_.growth_interval != 0) return;
     const Real sigma = mean_wall_stress(e_.walls());
-    // m_max - 1 per application, as MODEL.md states it (2e4 / E early at 10 kPa): a faster
-    // law lets coarse spheres grow into fines faster than the fines can move away.
+    // m_max - 1 per application, as docs/model.md section 2 states it (2e4 / E early at
+    // 10 kPa): a faster law lets coarse spheres grow into fines faster than the fines can move
+    // away.
     const Real rate = goal_reached_ ? 0.1 * fast_rate_ : fast_rate_;
     const Real factor = 1.0 + std::clamp((goal_ - sigma) / goal_, -1.0, 1.0) * rate;
     e_.scale_radii(factor);

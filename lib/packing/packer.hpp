@@ -1,5 +1,5 @@
 #pragma once
-/// \file Growth-and-lubrication packing generator (docs/MODEL.md section 2; the paper's
+/// \file Growth-and-lubrication packing generator (docs/model.md section 2; the paper's
 /// Section 2.2; Chareyre et al. 2002).
 ///
 /// From a loose cloud in a box of fixed walls:

@@ -1,6 +1,6 @@
 #pragma once
 /// \file A loose cloud of non-overlapping spheres in a box (first step of the packer,
-/// docs/MODEL.md section 2).
+/// docs/model.md section 2).
 
 #include "particles/packing.hpp"
 #include "particles/psd.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-/// \file The grain material of a sample (docs/MODEL.md section 1, eq. 1-3).
+/// \file The grain material of a sample (docs/model.md section 1, eq. 1-3).
 
 #include "core/state_fields.hpp"
 #include "core/types.hpp"
@@ -11,7 +11,7 @@ struct Material {
   /// Grain density rho [kg/m^3] (glass beads: 2500).
   Real density = 2500.0;
   /// Contact Young's modulus E [Pa]: K_n = 2 E R_i R_j / (R_i + R_j) (eq. 3). The default gives
-  /// sigma / E = 1e-3 at the packer's 10 kPa (overlaps ~0.1 % of the radius, docs/MODEL.md
+  /// sigma / E = 1e-3 at the packer's 10 kPa (overlaps ~0.1 % of the radius, docs/model.md
   /// section 2); the time step grows as 1 / sqrt(E).
   Real young_modulus = 1e7;
   /// alpha = K_t / K_n [-], in [0, 1].

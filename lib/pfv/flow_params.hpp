@@ -14,7 +14,7 @@ struct FlowParams {
   /// Dynamic viscosity of the fluid [Pa s], > 0.
   Real viscosity = 1e-3;
   /// Multiplier of every throat conductance [-], > 0 (the reference implementation's
-  /// "permeability factor"; 1 is the model of docs/MODEL.md section 3).
+  /// "permeability factor"; 1 is the model of docs/model.md section 3).
   Real conductance_factor = 1.0;
   /// Multiply the hydraulic radius of throats with one or two wall vertices by 2^-1/4 or
   /// 4^-1/4, as the reference implementation does for its slip walls.

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Fluid forces on the spheres and the walls from a pore pressure field (docs/MODEL.md
+/// \file Fluid forces on the spheres and the walls from a pore pressure field (docs/model.md
 /// section 6, eq. 6 of the paper).
 ///
 /// Each throat with pressure drop dp = p_a - p_b pushes each sphere k of its facet along the

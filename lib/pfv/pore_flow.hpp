@@ -1,5 +1,5 @@
 #pragma once
-/// \file Pore pressure field (docs/MODEL.md section 4): in every pore
+/// \file Pore pressure field (docs/model.md section 4): in every pore
 ///   sum_j g_ij (p_i - p_j) + (beta_i / dt) (p_i - p_i_old) = -dV_i/dt,
 /// an imposed pressure or no flux on each box face. Steady flow has no source and no storage;
 /// a transient step of the coupled cycle gives the pores' volume rates dV_i/dt (from the

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Pore geometry of a mesh (docs/MODEL.md section 3): power centres, cell and void
+/// \file Pore geometry of a mesh (docs/model.md section 3): power centres, cell and void
 /// volumes, throat areas, hydraulic radii, lengths and conductances.
 ///
 /// Boundary cells are bounded by the wall plane, not by the huge wall sphere: each wall vertex
@@ -34,7 +34,7 @@ struct Throat {
   bool merged = false;               ///< Its two cells form one pore (see PoreGeometry).
 };
 
-/// What the fluid-force operator needs of a throat (docs/MODEL.md section 6).
+/// What the fluid-force operator needs of a throat (docs/model.md section 6).
 struct ThroatShares {
   Vec3 area_vector = Vec3::Zero();           ///< Vector area of the facet polygon [m^2] (from cell_a to cell_b).
   std::array<std::int32_t, 3> sphere{-1, -1, -1};  ///< Spheres of the facet.

@@ -1,6 +1,6 @@
 #pragma once
 /// \file Rates of change of the cell volumes from the particle and wall velocities
-/// (docs/MODEL.md section 7): dV_c/dt = sum_k dV_c/dx_k . v_k + sum_w dV_c/du_w du_w/dt, with the
+/// (docs/model.md section 7): dV_c/dt = sum_k dV_c/dx_k . v_k + sum_w dV_c/du_w du_w/dt, with the
 /// exact derivatives of each cell's volume (tetrahedron, or the region between its spheres and
 /// its walls, as in PoreGeometry::volume) in its vertex positions, frozen at the mesh's
 /// configuration (the geometry of the coupled cycle is updated at remeshes only).

@@ -1,5 +1,5 @@
 #pragma once
-/// \file The coupled DEM-PFV cycle (docs/MODEL.md section 7, Fig. 3 of the paper).
+/// \file The coupled DEM-PFV cycle (docs/model.md section 7, Fig. 3 of the paper).
 ///
 /// Before each DEM step: sphere and wall velocities -> dV/dt of every cell (exact derivatives of
 /// the cell volumes, frozen at the mesh) -> pressure solve (factorisation of the mesh reused, one

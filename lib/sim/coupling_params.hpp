@@ -16,7 +16,7 @@ struct CouplingParams {
   std::int64_t remesh_interval = 0;
   /// Remesh when a sphere or a wall has moved this many smallest radii since the mesh [-], > 0.
   Real remesh_displacement = 0.05;
-  /// Viscous part of the fluid forces (docs/MODEL.md section 6); false keeps the pressure part.
+  /// Viscous part of the fluid forces (docs/model.md section 6); false keeps the pressure part.
   bool viscous_forces = true;
   /// Buoyancy -rho_f V g on each sphere (with the DEM's gravity).
   bool buoyancy = false;

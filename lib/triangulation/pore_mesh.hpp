@@ -1,6 +1,6 @@
 #pragma once
 /// \file The pore mesh: a CGAL-free view of the regular triangulation of the spheres and the
-/// six box walls (docs/MODEL.md section 3).
+/// six box walls (docs/model.md section 3).
 ///
 /// Each finite tetrahedron is a pore ("cell"). Its four vertices are spheres or walls; a wall is
 /// represented in the triangulation by a huge sphere tangent to the wall plane from outside, so

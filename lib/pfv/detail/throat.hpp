@@ -21,7 +21,7 @@ struct FacetPolygon {
 FacetPolygon facet_polygon(const std::array<triangulation::VertexRef, 3>& facet,
                            const particles::ParticleSet& spheres, const Box& box);
 
-/// Throat between power centres pa and pb through `facet` (MODEL.md section 3):
+/// Throat between power centres pa and pb through `facet` (docs/model.md section 3):
 /// A_f = |S| - sum of the sphere discs inside the polygon; the throat region is the bipyramid
 /// (polygon, pa, pb) (its two pyramids added even when a power centre lies beyond the facet),
 /// whose pore volume V_t and wetted surface S_t subtract and sum the sphere sectors at the

@@ -1,4 +1,4 @@
-// Verification of the contact law against analytic truths (docs/MODEL.md section 1).
+// Verification of the contact law against analytic truths (docs/model.md section 1).
 #include "dem/engine.hpp"
 #include "dem/measures.hpp"
 

@@ -1,4 +1,4 @@
-// The growth-and-lubrication packer (docs/MODEL.md section 2) on 300-2000 spheres.
+// The growth-and-lubrication packer (docs/model.md section 2) on 300-2000 spheres.
 #include "packing/packer.hpp"
 #include "particles/loose_cloud.hpp"
 

@@ -1,4 +1,4 @@
-// Fluid forces, volume rates and transient pressure solves on the pore mesh (docs/MODEL.md
+// Fluid forces, volume rates and transient pressure solves on the pore mesh (docs/model.md
 // sections 4, 6 and 7).
 #include "core/error.hpp"
 #include "particles/loose_cloud.hpp"
