@@ -24,6 +24,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace p2f::io {
@@ -49,7 +50,7 @@ void write_packing(const std::string& path, const particles::Packing& packing,
 /// and > 0)"). HDF5's own messages are part of the InputError when HDF5 cannot read the file.
 particles::Packing read_packing(const std::string& path, History* history = nullptr);
 
-/// Reads `x y z r` text [m]: one sphere per line (extra columns ignored), `#` comments (a word
+/// Reads `x y z r` text [m] (or a LAMMPS / LIGGGHTS dump, see parse_lammps_dump()): one sphere per line (extra columns ignored), `#` comments (a word
 /// starting with '#' ends the line), blank lines, optional
 /// `# box xmin ymin zmin xmax ymax zmax` line (exactly 6 numbers, lo < hi, at most one),
 /// else the bounding box of the spheres (min over c - r, max over c + r). Numbers are parsed
@@ -59,8 +60,23 @@ particles::Packing read_packing(const std::string& path, History* history = null
 /// line, no sphere, or a degenerate bounding box, e.g.
 /// `spheres.txt:7:15: r = -0.001 (must be > 0)`. Ids are 0 .. N-1; psd.kind = "imported".
 particles::Packing read_packing_text(const std::string& path);
-/// Same, from a string; `name` is used in messages.
+/// Same, from a string; `name` is used in messages. Reads Yade's text export too: a
+/// `#format x_y_z_r` (`_matId`, `_attrs`: extra columns) or `#format id_x_y_z_r_matId` (the
+/// body id first) line before the spheres. Without a box line the box is inferred: a warning
+/// says so and Packing::box_inferred is set.
 particles::Packing parse_packing_text(const std::string& text, const std::string& name);
+
+/// True when `text` is a LAMMPS / LIGGGHTS text dump (it starts with `ITEM: TIMESTEP`);
+/// read_packing_text() then reads it with parse_lammps_dump().
+bool is_lammps_dump(std::string_view text);
+
+/// Reads a LAMMPS / LIGGGHTS text dump (`dump ... custom ...`): the orthogonal box of
+/// `ITEM: BOX BOUNDS` (a triclinic one is refused) and the spheres of `ITEM: ATOMS` by their
+/// named columns: x y z (or xu yu zu, or xs ys zs scaled by the box) and radius (or diameter),
+/// other columns ignored; of several snapshots, the last. InputError with `file:line:col` on a
+/// malformed section, a missing column, a count that does not match NUMBER OF ATOMS or an
+/// incomplete last snapshot.
+particles::Packing parse_lammps_dump(const std::string& text, const std::string& name);
 
 /// Writes `x y z r` text with a `# box` line, atomically. Numbers with 17 significant digits
 /// so that a round trip is exact (ids, PSD and history are not part of the text format).

@@ -7,8 +7,11 @@
 #include "io/detail/packing_arrays.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
+#include <initializer_list>
 #include <charconv>
 #include <cerrno>
 #include <climits>
@@ -20,6 +23,7 @@
 #include <optional>
 #include <sstream>
 #include <string_view>
+#include <vector>
 
 namespace p2f::io {
 
@@ -96,12 +100,14 @@ class TextParser {
   double number(const Token& token, std::string_view key) const;
   void box_line(std::string_view line, std::size_t word);
   void sphere_line(std::string_view line);
+  void format_line(std::string_view line, std::size_t word);
 
   const std::string& name_;
   int line_ = 0;
   particles::Packing packing_;
   std::optional<Box> box_;
   int box_line_ = 0;
+  std::size_t first_column_ = 0;  ///< Column of x (1 after a `#format id_x_y_z_r...` line).
 };
 
 double TextParser::number(const Token& token, std::string_view key) const {
@@ -146,13 +152,14 @@ void TextParser::box_line(std::string_view line, std::size_t word) {
 
 void TextParser::sphere_line(std::string_view line) {
   static constexpr std::array<const char*, 4> keys{"x", "y", "z", "r"};
-  const Tokens t = tokenize(line, 0, 4);
-  if (t.count < 4)
+  const std::size_t c0 = first_column_;
+  const Tokens t = tokenize(line, 0, 4 + c0);
+  if (t.count < 4 + c0)
     throw input_error(at(t.end), "", shown(span_of(line, t)),
-                      fmt::format("a sphere line needs 4 columns x y z r, found {}", t.count));
+                      fmt::format("a sphere line needs {} columns {}x y z r, found {}", 4 + c0, c0 ? "id " : "", t.count));
   std::array<double, 4> v{};
-  for (std::size_t k = 0; k < 4; ++k) v[k] = number(t.items[k], keys[k]);
-  if (!(v[3] > 0)) throw input_error(at(t.items[3].pos), "r", shown(t.items[3].text), "must be > 0");
+  for (std::size_t k = 0; k < 4; ++k) v[k] = number(t.items[k + c0], keys[k]);
+  if (!(v[3] > 0)) throw input_error(at(t.items[3 + c0].pos), "r", shown(t.items[3 + c0].text), "must be > 0");
   packing_.spheres.add(Vec3(v[0], v[1], v[2]), v[3]);
 }
 
@@ -166,6 +173,23 @@ void TextParser::parse_line(std::string_view line, int number) {
   while (i < line.size() && is_blank(line[i])) ++i;
   if (line.substr(i, 3) == "box" && (i + 3 == line.size() || is_blank(line[i + 3])))
     box_line(line, i);
+  else if (line.substr(i, 6) == "format" && (i + 6 == line.size() || is_blank(line[i + 6])))
+    format_line(line, i);
+}
+
+void TextParser::format_line(std::string_view line, std::size_t word) {
+  // Yade's export.text / textExt header: `#format x_y_z_r`, `x_y_z_r_matId`, `x_y_z_r_attrs`
+  // (extra columns after r) or `id_x_y_z_r_matId` (the body id first).
+  const Tokens t = tokenize(line, word + 6, 2);
+  const std::string_view name = t.count > 0 ? t.items[0].text : std::string_view{};
+  if (!packing_.spheres.empty())
+    throw input_error(at(word), "format", shown(name), "must come before the first sphere line");
+  if (name.starts_with("x_y_z_r")) first_column_ = 0;
+  else if (name.starts_with("id_x_y_z_r")) first_column_ = 1;
+  else
+    throw input_error(at(t.count > 0 ? t.items[0].pos : t.end), "format", shown(name),
+                      "must be a Yade text format with x y z r: x_y_z_r, x_y_z_r_matId, x_y_z_r_attrs or "
+                      "id_x_y_z_r_matId");
 }
 
 particles::Packing TextParser::finish() {
@@ -188,6 +212,206 @@ particles::Packing TextParser::finish() {
                       "the bounding box of the spheres is degenerate or not finite; add a "
                       "'# box xmin ymin zmin xmax ymax zmax' line");
   packing_.box = bounds;
+  packing_.box_inferred = true;
+  spdlog::warn("{}: no '# box xmin ymin zmin xmax ymax zmax' line: the box is the spheres' bounding box "
+               "[{:.6g}, {:.6g}, {:.6g}] .. [{:.6g}, {:.6g}, {:.6g}] m, larger than the real one when the spheres "
+               "overlap its walls (K comes out higher); give the real box in the file",
+               name_, bounds.lo.x(), bounds.lo.y(), bounds.lo.z(), bounds.hi.x(), bounds.hi.y(), bounds.hi.z());
+  return std::move(packing_);
+}
+
+/// Parses a LAMMPS / LIGGGHTS text dump: `ITEM: TIMESTEP`, `ITEM: NUMBER OF ATOMS`,
+/// `ITEM: BOX BOUNDS` and `ITEM: ATOMS <columns>` sections, one snapshot after another.
+class DumpParser {
+ public:
+  explicit DumpParser(const std::string& name) : name_(name) {}
+
+  void parse_line(std::string_view line, int number);
+  particles::Packing finish();
+
+ private:
+  enum class Expect { item, timestep, count, bounds, atoms };
+  SourceLocation at(std::size_t pos) const { return {name_, line_, column_of(pos)}; }
+  double number(const Token& token, std::string_view key) const;
+  void item_line(std::string_view line, std::size_t pos);
+  void atoms_header(std::string_view line, std::size_t from);
+  void atom_line(std::string_view line);
+
+  const std::string& name_;
+  int line_ = 0;
+  Expect expect_ = Expect::item;
+  std::int64_t timestep_ = -1, count_ = -1, read_ = 0;
+  int bound_ = 0;               ///< Box bound lines read (x, y, z).
+  bool scaled_ = false;         ///< xs ys zs: positions as fractions of the box.
+  bool diameter_ = false;       ///< A diameter column instead of radius.
+  std::array<std::size_t, 4> column_{};  ///< Columns of x, y, z and the radius (or diameter).
+  std::size_t n_columns_ = 0;
+  std::int64_t snapshots_ = 0;
+  particles::Packing packing_;
+};
+
+double DumpParser::number(const Token& token, std::string_view key) const {
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(token.text.data(), token.text.data() + token.text.size(), value);
+  if (ec != std::errc{} || end != token.text.data() + token.text.size() || !std::isfinite(value))
+    throw input_error(at(token.pos), key, shown(token.text), "must be a finite number");
+  return value;
+}
+
+void DumpParser::item_line(std::string_view line, std::size_t pos) {
+  std::string_view item = line.substr(pos + 5);
+  while (!item.empty() && is_blank(item.front())) item.remove_prefix(1);
+  pos = static_cast<std::size_t>(item.data() - line.data()) - 5;  // `pos + 5` is where the name starts
+  auto is = [&](std::string_view name) { return item.starts_with(name); };
+  if (is("TIMESTEP")) {
+    expect_ = Expect::timestep;
+    packing_ = particles::Packing{};
+    packing_.psd.kind = "imported";
+    count_ = -1;
+    read_ = 0;
+    bound_ = 0;
+    ++snapshots_;
+  } else if (is("NUMBER OF ATOMS")) {
+    expect_ = Expect::count;
+  } else if (is("BOX BOUNDS")) {
+    const Tokens t = tokenize(line, pos + 5 + 10, 7);
+    for (std::size_t k = 0; k < t.count; ++k)
+      if (t.items[k].text == "xy" || t.items[k].text == "xz" || t.items[k].text == "yz")
+        throw input_error(at(t.items[k].pos), "BOX BOUNDS", shown(span_of(line, t)),
+                          "a triclinic (sheared) box: only orthogonal boxes are read");
+    expect_ = Expect::bounds;
+  } else if (is("ATOMS")) {
+    atoms_header(line, pos + 5 + 5);
+    expect_ = Expect::atoms;
+  } else {
+    throw input_error(at(pos + 5), "ITEM", shown(item), "must be TIMESTEP, NUMBER OF ATOMS, BOX BOUNDS or ATOMS");
+  }
+}
+
+void DumpParser::atoms_header(std::string_view line, std::size_t from) {
+  while (from < line.size() && is_blank(line[from])) ++from;
+  std::vector<Token> names;
+  for (std::size_t i = from;;) {
+    while (i < line.size() && is_blank(line[i])) ++i;
+    if (i == line.size()) break;
+    const std::size_t start = i;
+    while (i < line.size() && !is_blank(line[i])) ++i;
+    names.push_back({line.substr(start, i - start), start});
+  }
+  auto find = [&](std::initializer_list<std::string_view> candidates, int& which) -> std::ptrdiff_t {
+    which = 0;
+    for (std::string_view c : candidates) {
+      for (std::size_t k = 0; k < names.size(); ++k)
+        if (names[k].text == c) return static_cast<std::ptrdiff_t>(k);
+      ++which;
+    }
+    return -1;
+  };
+  int kind = 0;
+  const std::array<std::array<std::string_view, 3>, 3> positions{{{"x", "xu", "xs"}, {"y", "yu", "ys"}, {"z", "zu", "zs"}}};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::ptrdiff_t k = find({positions[a][0], positions[a][1], positions[a][2]}, kind);
+    if (k < 0)
+      throw input_error(at(from), "ATOMS", shown(line.substr(from)),
+                        fmt::format("needs a column {0}, {0}u or {0}s", positions[a][0]));
+    if (a == 0) scaled_ = kind == 2;
+    else if (scaled_ != (kind == 2))
+      throw input_error(at(names[static_cast<std::size_t>(k)].pos), "ATOMS", shown(names[static_cast<std::size_t>(k)].text),
+                        "scaled and unscaled position columns mixed");
+    column_[a] = static_cast<std::size_t>(k);
+  }
+  const std::ptrdiff_t r = find({"radius", "diameter"}, kind);
+  if (r < 0)
+    throw input_error(at(from), "ATOMS", shown(line.substr(from)), "needs a column radius or diameter");
+  diameter_ = kind == 1;
+  column_[3] = static_cast<std::size_t>(r);
+  n_columns_ = names.size();
+}
+
+void DumpParser::atom_line(std::string_view line) {
+  static constexpr std::array<const char*, 4> keys{"x", "y", "z", "radius"};
+  std::array<double, 4> v{};
+  // The columns of one atom line, up to the last one needed.
+  const std::size_t needed = 1 + *std::max_element(column_.begin(), column_.end());
+  std::vector<Token> words;
+  for (std::size_t i = 0; words.size() < needed;) {
+    while (i < line.size() && is_blank(line[i])) ++i;
+    if (i == line.size()) break;
+    const std::size_t start = i;
+    while (i < line.size() && !is_blank(line[i])) ++i;
+    words.push_back({line.substr(start, i - start), start});
+  }
+  if (words.size() < needed)
+    throw input_error(at(line.size()), "ATOMS", shown(line),
+                      fmt::format("an atom line needs the {} columns of its ATOMS header, found {}", n_columns_, words.size()));
+  for (std::size_t k = 0; k < 4; ++k) v[k] = number(words[column_[k]], keys[k]);
+  if (diameter_) v[3] *= 0.5;
+  if (!(v[3] > 0)) throw input_error(at(words[column_[3]].pos), keys[3], shown(words[column_[3]].text), "must be > 0");
+  Vec3 x(v[0], v[1], v[2]);
+  if (scaled_) x = packing_.box.lo + x.cwiseProduct(packing_.box.size());
+  packing_.spheres.add(x, v[3]);
+}
+
+void DumpParser::parse_line(std::string_view line, int number) {
+  line_ = number;
+  std::size_t i = 0;
+  while (i < line.size() && is_blank(line[i])) ++i;
+  if (i == line.size()) return;
+  if (line.substr(i, 5) == "ITEM:") {
+    if (expect_ == Expect::atoms && read_ < count_)
+      throw input_error(at(i), "ATOMS", fmt::format("{} atoms", read_), fmt::format("the snapshot has {}", count_));
+    if (expect_ == Expect::bounds)
+      throw input_error(at(i), "BOX BOUNDS", fmt::format("{} lines", bound_), "needs 3 lines lo hi");
+    return item_line(line, i);
+  }
+  const Tokens t = tokenize(line, i, 3);
+  switch (expect_) {
+    case Expect::item:
+      throw input_error(at(i), "", shown(span_of(line, t)), "expected an ITEM: line (a LAMMPS / LIGGGHTS dump)");
+    case Expect::timestep:
+      timestep_ = static_cast<std::int64_t>(this->number(t.items[0], "TIMESTEP"));
+      expect_ = Expect::item;
+      return;
+    case Expect::count: {
+      const double n = this->number(t.items[0], "NUMBER OF ATOMS");
+      if (!(n >= 1 && n <= 1e9 && n == std::floor(n)))
+        throw input_error(at(t.items[0].pos), "NUMBER OF ATOMS", shown(t.items[0].text), "must be an integer in [1, 1e9]");
+      count_ = static_cast<std::int64_t>(n);
+      expect_ = Expect::item;
+      return;
+    }
+    case Expect::bounds: {
+      static constexpr std::array<const char*, 3> axes{"x", "y", "z"};
+      if (t.count < 2)
+        throw input_error(at(t.end), fmt::format("BOX BOUNDS {}", axes[static_cast<std::size_t>(bound_)]),
+                          shown(span_of(line, t)), "needs lo hi");
+      const double lo = this->number(t.items[0], "lo"), hi = this->number(t.items[1], "hi");
+      if (!(lo < hi))
+        throw input_error(at(t.items[1].pos), fmt::format("BOX BOUNDS {} hi", axes[static_cast<std::size_t>(bound_)]),
+                          shown(t.items[1].text), "must be > lo");
+      packing_.box.lo[bound_] = lo;
+      packing_.box.hi[bound_] = hi;
+      if (++bound_ == 3) expect_ = Expect::item;
+      return;
+    }
+    case Expect::atoms:
+      if (read_ >= count_)
+        throw input_error(at(i), "ATOMS", shown(span_of(line, t)),
+                          fmt::format("more atom lines than the {} of NUMBER OF ATOMS", count_));
+      if (bound_ < 3) throw input_error(at(i), "ATOMS", shown(span_of(line, t)), "come before the BOX BOUNDS");
+      atom_line(line);
+      ++read_;
+      return;
+  }
+}
+
+particles::Packing DumpParser::finish() {
+  if (snapshots_ == 0 || expect_ != Expect::atoms || read_ != count_)
+    throw input_error({name_}, "", "",
+                      fmt::format("an incomplete dump: the last snapshot (timestep {}) has {} of {} atoms", timestep_,
+                                  read_, count_));
+  if (snapshots_ > 1)
+    spdlog::info("{}: {} snapshots; the last one (timestep {}) is read", name_, snapshots_, timestep_);
   return std::move(packing_);
 }
 
@@ -219,7 +443,27 @@ particles::Packing parse_packing_text(const std::string& text, const std::string
 }
 
 particles::Packing read_packing_text(const std::string& path) {
-  return parse_packing_text(read_whole_file(path), path);
+  const std::string text = read_whole_file(path);
+  if (is_lammps_dump(text)) return parse_lammps_dump(text, path);
+  return parse_packing_text(text, path);
+}
+
+bool is_lammps_dump(std::string_view text) {
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  return first != std::string_view::npos && text.substr(first).starts_with("ITEM: TIMESTEP");
+}
+
+particles::Packing parse_lammps_dump(const std::string& text, const std::string& name) {
+  DumpParser parser(name);
+  std::size_t start = 0;
+  int number = 0;
+  while (start < text.size()) {
+    if (number == INT_MAX) throw input_error({name}, "", "", "has too many lines");
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    parser.parse_line(std::string_view(text).substr(start, end - start), ++number);
+    start = end + 1;
+  }
+  return parser.finish();
 }
 
 void write_packing_text(const std::string& path, const particles::Packing& packing) {

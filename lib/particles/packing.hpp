@@ -24,6 +24,9 @@ struct Packing {
   ParticleSet spheres;      ///< Centres and radii (other fields unused in a packing file).
   PsdSummary psd;           ///< Size distribution metadata.
   Real target_porosity = -1.0;  ///< Porosity the generator aimed at [-], -1 when none.
+  /// The box was not in the file: it is the spheres' bounding box (a text packing without a
+  /// `# box` line), which is larger than the real one when the spheres overlap the walls.
+  bool box_inferred = false;
 };
 
 /// Porosity of the packing: 1 - (solid volume inside the box) / (box volume). Overlaps between

@@ -93,6 +93,8 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
   permeameter.validate();
   solver.validate();
   PermeabilityReport r;
+  r.box = packing.box;
+  r.box_inferred = packing.box_inferred;
   Stopwatch clock;
   r.mesh = triangulation::triangulate(packing);
   r.times.add("triangulate", clock.seconds());
@@ -156,6 +158,9 @@ std::string report_text(const PermeabilityReport& r) {
   std::string out;
   auto row = [&out](const std::string& k, const std::string& v) { out += fmt::format("  {:<26} {}\n", k, v); };
   row("spheres", fmt::format("{} ({} hidden)", m.n_spheres, r.n_hidden_spheres));
+  row("box", fmt::format("[{:.6g}, {:.6g}, {:.6g}] .. [{:.6g}, {:.6g}, {:.6g}] m{}", r.box.lo.x(), r.box.lo.y(),
+                         r.box.lo.z(), r.box.hi.x(), r.box.hi.y(), r.box.hi.z(),
+                         r.box_inferred ? " (inferred: the spheres' bounding box)" : ""));
   row("cells / pores / throats", fmt::format("{} / {} / {}", r.n_cells, r.n_pores, r.n_throats));
   row("porosity", fmt::format("{:.6f}", m.porosity));
   row("D* = V_void / S_wetted", fmt::format("{:.6g} m", m.d_star));

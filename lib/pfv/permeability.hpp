@@ -1,5 +1,5 @@
 #pragma once
-/// \file Permeability of a packing (docs/MODEL.md section 5): permeameter along an axis,
+/// \file Permeability of a packing (docs/model.md section 5): permeameter along an axis,
 /// K = mu Q L / (S dp), K* = K / D*^2, and the empirical estimates of eq. 8-10.
 
 #include "linalg/spd_solver.hpp"
@@ -67,6 +67,8 @@ AxisPermeability permeability_from_flow(FlowSolution flow, int axis, const Box& 
 
 /// Everything `pore2field perm` reports.
 struct PermeabilityReport {
+  Box box;                        ///< The sample's box [m].
+  bool box_inferred = false;      ///< It is the spheres' bounding box (no box in the file).
   PackingMeasures measures;
   std::vector<Estimate> estimates;
   std::vector<AxisPermeability> axes;

@@ -195,7 +195,13 @@ YAML
     printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n3 3 3 0.5 extra columns\n1 3 2 0.6\n' > s.txt
     run_p2f 0 perm s.txt --axis all --dp "10 kPa" --viscosity "1 mPa*s"
     contains "spheres"; contains "axis x:"; contains "axis z:"; contains "mass balance"
-    contains "Kozeny-Carman"; contains "peak memory" ;;
+    contains "Kozeny-Carman"; contains "peak memory"
+    contains "box                        [0, 0, 0] .. [4, 4, 4] m"
+    # Without a box line the box is the spheres' bounding box: said in a warning and the report.
+    printf '1 1 1 0.5\n3 3 3 0.5\n1 3 2 0.6\n' > nobox.txt
+    run_p2f 0 perm nobox.txt
+    contains "nobox.txt: no '# box xmin ymin zmin xmax ymax zmax' line"
+    contains "m (inferred: the spheres' bounding box)" ;;
   perm_warns_outside_model_range)
     # A loose simple cubic array (porosity 0.89) and one of two sizes 12 x apart.
     awk 'BEGIN { print "# box 0 0 0 3 3 3"; for (i = 0; i < 3; ++i) for (j = 0; j < 3; ++j) for (k = 0; k < 3; ++k)

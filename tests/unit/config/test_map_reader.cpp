@@ -54,7 +54,7 @@ void read_demo(MapReader& r, Demo& d) {
 /// Reads `yaml`'s mapping `demo` (the whole text is `demo:` + the given lines).
 Demo read(const std::string& body, ReadContext* out = nullptr) {
   const YamlDocument doc = parse_yaml("demo:\n" + body, "case.yaml");
-  ReadContext context{"case.yaml", {}};
+  ReadContext context{"case.yaml", {}, {}};
   Demo d;
   MapReader root(doc.root, "", context);
   MapReader section = root.section("demo");
@@ -92,7 +92,7 @@ TEST_CASE("config: absent keys keep their defaults and are recorded", "[config]"
 
 TEST_CASE("config: a null section means all defaults", "[config]") {
   const YamlDocument doc = parse_yaml("demo:\n# nothing yet\n", "case.yaml");
-  ReadContext context{"case.yaml", {}};
+  ReadContext context{"case.yaml", {}, {}};
   Demo d;
   MapReader root(doc.root, "", context);
   MapReader section = root.section("demo");
@@ -281,7 +281,7 @@ TEST_CASE("config: a key that is not a plain word is rejected", "[config]") {
 
 TEST_CASE("config: check() locates a cross-field error at the key it names", "[config]") {
   const YamlDocument doc = parse_yaml("demo:\n  ratio: 0.9\n  count: 4\n", "case.yaml");
-  ReadContext context{"case.yaml", {}};
+  ReadContext context{"case.yaml", {}, {}};
   MapReader root(doc.root, "", context);
   MapReader r = root.section("demo");
   Demo d;
@@ -301,7 +301,7 @@ TEST_CASE("config: check() locates a cross-field error at the key it names", "[c
 
 TEST_CASE("config: an absent section's errors name the file only", "[config]") {
   const YamlDocument doc = parse_yaml("", "case.yaml");
-  ReadContext context{"case.yaml", {}};
+  ReadContext context{"case.yaml", {}, {}};
   MapReader root(doc.root, "", context);
   MapReader r = root.section("demo");
   Demo d;

@@ -167,7 +167,7 @@ TEST_CASE("config: output rules come from io::OutputParams::validate located in 
 
 TEST_CASE("config: a section reader can be used on its own", "[config]") {
   const detail::YamlDocument doc = detail::parse_yaml("n: 5\nseed: 9\n", "cloud.yaml");
-  detail::ReadContext context{"cloud.yaml", {}};
+  detail::ReadContext context{"cloud.yaml", {}, {}};
   detail::MapReader r(doc.root, "cloud", context);
   LooseCloudParams c;
   detail::read_section(r, c);
