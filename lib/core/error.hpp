@@ -1,5 +1,5 @@
 #pragma once
-/// \file Errors and statuses (docs/CONVENTIONS.md "Errors").
+/// \file Errors and statuses (docs/code_map.md "Conventions").
 ///
 /// - `InputError`: the user's input is wrong (bad YAML, bad file, bad option). Exit code 2.
 /// - `RunError`: a run-time failure that is not the user's input (HDF5 failure, numerical

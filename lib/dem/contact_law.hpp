@@ -1,5 +1,5 @@
 #pragma once
-/// \file Contact laws, chosen at run time from a small table (docs/ARCHITECTURE.md rule 5).
+/// \file Contact laws, chosen at run time from a small table (docs/code_map.md "Where a new thing goes").
 ///
 /// A law is a struct of static functions giving the normal force and the stiffnesses of a contact
 /// from its overlap; the force loops (detail/contact_kernels.hpp) are instantiated once per law.

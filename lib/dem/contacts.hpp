@@ -1,6 +1,6 @@
 #pragma once
 /// \file Contacts: candidate pairs from the broad phase with their tangential history
-/// (docs/ARCHITECTURE.md "Data layout": arrays keyed by the sorted pair, history surviving
+/// (docs/code_map.md "Conventions", data layout: arrays keyed by the sorted pair, history surviving
 /// neighbour-list rebuilds).
 ///
 /// A slot exists for every candidate pair; it is a contact while the spheres overlap. Per-slot

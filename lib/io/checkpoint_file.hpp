@@ -1,7 +1,7 @@
 #pragma once
 /// \file Checkpoint files: the complete DEM engine state (dem::EngineState) and the state of
 /// the loop around the engine (a described struct of the caller's, e.g. the stage runner's),
-/// so that a restarted run continues bit for bit (docs/ARCHITECTURE.md "Checkpoints").
+/// so that a restarted run continues bit for bit (docs/dem.md "Snapshots and checkpoints").
 ///
 /// HDF5 layout: the structs' own descriptions (io/state_file.hpp): the engine's groups at the
 /// root (/spheres, /material, /params, /wall_params, /walls, /pairs, /wall_contacts,

@@ -16,7 +16,7 @@
 /// a matrix-vector product and the AMG backend need; the direct backend reads only its lower
 /// triangle. A matrix whose strictly lower and strictly upper triangles hold different numbers of
 /// entries (e.g. a lower triangle only) is rejected with `invalid_input`; numerical symmetry is
-/// asserted in debug builds only (docs/CONVENTIONS.md, "expensive invariant").
+/// asserted in debug builds only (docs/code_map.md "Conventions").
 ///
 /// Backends: CHOLMOD supernodal LL' with METIS nested-dissection ordering (direct, factor
 /// reused for every right-hand side), and hypre BoomerAMG-preconditioned conjugate gradients.

@@ -1,5 +1,5 @@
 #pragma once
-/// \file Spheres as a structure of arrays with stable ids (docs/ARCHITECTURE.md "Data layout").
+/// \file Spheres as a structure of arrays with stable ids (docs/code_map.md "Conventions": data layout).
 
 #include "core/state_fields.hpp"
 #include "core/types.hpp"

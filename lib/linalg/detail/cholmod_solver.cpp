@@ -103,7 +103,7 @@ std::string_view ordering_name(int ordering) {
 }
 
 /// CHOLMOD failures that are not a property of the matrix (memory, size, installation) stop
-/// the run: docs/CONVENTIONS.md "run-time failure".
+/// the run: docs/code_map.md "Conventions" (RunError).
 [[noreturn]] void throw_cholmod_error(const char* call, int status, Long n) {
   throw RunError(fmt::format("linalg: CHOLMOD {} failed for {} unknowns: {} (status {})", call,
                              n, status_name(status), status));

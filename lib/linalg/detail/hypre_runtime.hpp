@@ -4,7 +4,7 @@
 /// Debian's hypre is built with MPI (no sequential build is packaged), so MPI must be running
 /// before any hypre call. pore2field runs on one rank and gives hypre MPI_COMM_SELF. MPI and
 /// hypre are inherently process-global, the one exception to "no global state"
-/// (docs/ARCHITECTURE.md): they are started lazily, once, by the first AMG solver, and never by
+/// (docs/code_map.md "Conventions"): they are started lazily, once, by the first AMG solver, and never by
 /// a program that uses only CHOLMOD.
 
 namespace p2f::linalg::detail {

@@ -1,4 +1,4 @@
-// Degenerate inputs first (docs/CONVENTIONS.md): every failure is a Status, never an abort or
+// Degenerate inputs first (docs/code_map.md "Conventions"): every failure is a Status, never an abort or
 // an exception.
 
 #include "linalg/model_problems.hpp"
