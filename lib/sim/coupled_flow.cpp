@@ -274,6 +274,7 @@ CoupledFlowState CoupledFlow::state() const {
   st.drag_rate = drag_rate_;
   st.worst_mass_balance = worst_mass_balance_;
   st.last_solve_step = last_solve_step_;
+  st.previous_solve_step = previous_solve_step_;
   st.solve_interval = solve_interval_;
   st.counts = times_;
   st.counts.volume_rates = st.counts.solve = st.counts.forces = st.counts.remesh = 0.0;
@@ -302,6 +303,7 @@ void CoupledFlow::restore(const CoupledFlowState& st, const dem::DemEngine& engi
   drag_rate_ = st.drag_rate;
   worst_mass_balance_ = st.worst_mass_balance;
   last_solve_step_ = st.last_solve_step;
+  previous_solve_step_ = st.previous_solve_step;
   solve_interval_ = st.solve_interval;
   times_ = st.counts;
   pending_ = {};
@@ -426,7 +428,11 @@ void CoupledFlow::solve_and_load(dem::DemEngine& engine) {
   pfv::TransientTerms terms;
   terms.volume_rate = rates_;
   terms.bulk_modulus = coupling_.bulk_modulus;
-  terms.dt = engine.time_step();
+  // The storage term beta (p - p_old) / dt spans the steps since the solve of p_old: k steps
+  // when the pressures are solved every k steps (with the current step for the steps between).
+  const std::int64_t since = previous_solve_step_ >= 0 ? engine.step_count() - previous_solve_step_ : 1;
+  terms.dt = engine.time_step() * static_cast<Real>(std::max<std::int64_t>(1, since));
+  previous_solve_step_ = engine.step_count();
   const std::vector<Real> previous = coupling_.bulk_modulus > 0 ? solution_.cell_pressure : std::vector<Real>{};
   terms.previous_pressure = previous;
   solution_ = mesh_->flow->solve(bc_, terms);

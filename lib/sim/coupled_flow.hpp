@@ -65,6 +65,9 @@ struct CoupledFlowState {
   std::int64_t solve_interval = 1;
   Real worst_mass_balance = 0.0;
   std::int64_t last_solve_step = -1;
+  /// Step of the solution held (the previous pressures of a compressible fluid's storage term),
+  /// kept across remeshes and new conditions; -1 before the first solve.
+  std::int64_t previous_solve_step = -1;
   CouplingTimes counts;              ///< Counters carried on; the times restart from 0.
   /// A background remesh in flight, and the step it is put in place at.
   std::optional<MeshSource> pending;
@@ -102,6 +105,7 @@ void describe(Self& s, V& v) {
   v.field("solve_interval", s.solve_interval, "1");
   v.field("worst_mass_balance", s.worst_mass_balance, "1");
   v.field("last_solve_step", s.last_solve_step, "1");
+  v.field("previous_solve_step", s.previous_solve_step, "1");
   v.group("counts", s.counts);
   v.optional("pending", s.pending);
   v.field("pending_swap_step", s.pending_swap_step, "1");
@@ -214,6 +218,7 @@ class CoupledFlow {
   std::int64_t solve_interval_ = 1;
   Real worst_mass_balance_ = 0.0;
   std::int64_t last_solve_step_ = -1;
+  std::int64_t previous_solve_step_ = -1;  ///< CoupledFlowState::previous_solve_step.
   CouplingTimes times_;
 };
 
