@@ -35,7 +35,16 @@ bool all_finite(const Eigen::VectorXd& x) {
 
 }  // namespace
 
-struct PoreFlow::Impl {
+namespace {
+
+/// What one mesh fixes for every solve on it: the pores (cells merged where their power centres
+/// coincide), the links between them and the walls each touches, the matrix pattern with the
+/// value slots of every link and diagonal, and the solver with its analysis (ordering and
+/// symbolic factorisation) of that pattern.
+struct MeshSystem {
+  MeshSystem(const triangulation::PoreMesh& m, const PoreGeometry& g, const linalg::SolverParams& p)
+      : mesh(m), geometry(g), solver_params(p) {}
+
   const triangulation::PoreMesh& mesh;
   const PoreGeometry& geometry;
   linalg::SolverParams solver_params;
@@ -51,13 +60,17 @@ struct PoreFlow::Impl {
   std::vector<Eigen::Index> diagonal_slot;          // value index of (q,q)
 
   void build_pattern();
-
-  Impl(const triangulation::PoreMesh& m, const PoreGeometry& g, const linalg::SolverParams& p);
   std::vector<std::int32_t> imposed_face(const BoundaryConditions& bc) const;
   /// Pores that are unknowns: reachable through conductive links from an imposed pressure or
   /// from a pore with storage (either makes their cluster's system positive definite).
   std::vector<std::uint8_t> connected(const std::vector<std::int32_t>& face, const std::vector<Real>& storage) const;
-  // State of the last factorisation, and the last solution (warm start).
+};
+
+/// What one set of boundary conditions (and a step's storage) fixes on a mesh, reused while
+/// they stay: the face each pore takes its pressure from, the unknowns, the storage, the state of
+/// the last factorisation and the last solution (warm start), the links split into inner and
+/// face links, the imposed pressures, the isolated cells; and the work vectors of a solve.
+struct ConditionState {
   std::vector<std::int32_t> pore_face;  // face whose pressure each pore takes, or not_imposed
   std::vector<std::uint8_t> reached;
   std::vector<Real> storage;  // beta / dt per pore [m^3/(Pa s)]
@@ -87,6 +100,13 @@ struct PoreFlow::Impl {
   std::vector<std::uint8_t> cell_isolated;
   std::int64_t n_isolated_cells = 0;
   Real isolated_void_volume = 0.0;
+};
+
+}  // namespace
+
+/// The per-mesh system and the per-conditions state, and the steps of a solve on them.
+struct PoreFlow::Impl : MeshSystem, ConditionState {
+  Impl(const triangulation::PoreMesh& m, const PoreGeometry& g, const linalg::SolverParams& p);
   void set_links(const BoundaryConditions& bc);
 
   // The seams of one solve (PoreFlow::solve()): which system, its right-hand side and matrix,
@@ -154,7 +174,7 @@ void PoreFlow::Impl::set_links(const BoundaryConditions& bc) {
 
 PoreFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
                        const linalg::SolverParams& p)
-    : mesh(m), geometry(g), solver_params(p) {
+    : MeshSystem(m, g, p) {
   solver_params.validate();
   const std::size_t n = m.n_cells();
   std::vector<std::int32_t> dense(n, -1);
@@ -190,7 +210,7 @@ PoreFlow::Impl::Impl(const triangulation::PoreMesh& m, const PoreGeometry& g,
 }
 
 /// For each pore, the face whose pressure it takes, or not_imposed.
-std::vector<std::int32_t> PoreFlow::Impl::imposed_face(const BoundaryConditions& bc) const {
+std::vector<std::int32_t> MeshSystem::imposed_face(const BoundaryConditions& bc) const {
   std::vector<std::int32_t> face(pore_walls.size(), not_imposed);
   for (std::size_t q = 0; q < pore_walls.size(); ++q) {
     for (int w = 0; w < triangulation::n_walls; ++w) {
@@ -206,7 +226,7 @@ std::vector<std::int32_t> PoreFlow::Impl::imposed_face(const BoundaryConditions&
 }
 
 /// Pores reachable from an imposed pressure through conductive links.
-std::vector<std::uint8_t> PoreFlow::Impl::connected(const std::vector<std::int32_t>& face,
+std::vector<std::uint8_t> MeshSystem::connected(const std::vector<std::int32_t>& face,
                                                    const std::vector<Real>& beta) const {
   std::vector<std::uint8_t> seen(face.size(), 0);
   std::deque<std::int32_t> queue;
@@ -230,7 +250,7 @@ std::vector<std::uint8_t> PoreFlow::Impl::connected(const std::vector<std::int32
   return seen;
 }
 
-void PoreFlow::Impl::build_pattern() {
+void MeshSystem::build_pattern() {
   const auto P = static_cast<Eigen::Index>(pore_walls.size());
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(4 * links.size() + pore_walls.size());
@@ -464,7 +484,7 @@ void PoreFlow::Impl::balance(const Eigen::VectorXd& p, bool compressible, FlowSo
     for (; i < n_links; ++i) part[0] += std::abs(inner_g[i] * (p[inner_a[i]] - p[inner_b[i]]));
     scale = (part[0] + part[1]) + (part[2] + part[3]);
   }
-  for (const Impl::FaceLink& l : face_links) {
+  for (const FaceLink& l : face_links) {
     const double q_ab = l.g * (p[l.a] - p[l.b]);
     scale += std::abs(q_ab);
     if (l.face_a != not_imposed) out.face_inflow[static_cast<std::size_t>(l.face_a)] += q_ab;
