@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   start_parallel_runtime();
   if (world_rank() == 0)
     std::printf("c,n,offset,R,porosity_exact,porosity_lattice,K_over_a2,zick_homsy,ratio,iterations,seconds,ranks\n");
-  for (const auto& zh : test::zick_homsy_sc)
+  for (const auto& zh : test::zick_homsy_sc())
     for (long n : sizes)
       for (int o = 0; o < offsets; ++o) {
         // Offsets along the diagonal: 0, 1/(2 offsets), ... of a node spacing.

@@ -107,8 +107,9 @@ TEST_CASE("lbm: simple cubic arrays against Zick & Homsy", "[lbm][slow]") {
   // fractions (mean of 4 positions; docs/lbm.md); 3 %.
   for (double c : {0.125, 0.5236}) {
     double zh = 0;
-    for (const auto& z : test::zick_homsy_sc)
+    for (const auto& z : test::zick_homsy_sc())
       if (std::abs(z.c - c) < 1e-9) zh = z.K_over_a2();
+    REQUIRE(zh > 0);  // the fraction is in data/zick_homsy_1982_sc.csv
     double sum = 0;
     for (int o = 0; o < 2; ++o) {
       auto cell = test::sc_cell(c);
