@@ -7,6 +7,11 @@ set(_cases
   pack_writes_packing pack_unreachable_porosity pack_backs_off_crushed_sphere pack_unstable_time_step config_examples_run run_restart_continues info_describes_packing info_rejects_text_file
   perm_reads_text_packing perm_warns_outside_model_range perm_json_and_output perm_rejects_bad_options perm_rejects_malformed_text progress_bar_on_terminal progress_lines_without_terminal
   quiet_hides_progress)
+# Full-size runs of the example configurations: Release suite only (the sanitizer suite runs the
+# same code on the shortened configurations of config_examples_run).
+if(NOT P2F_SANITIZE)
+  list(APPEND _cases config_comment_commands)
+endif()
 if(TARGET p2f_lbm)
   list(APPEND _cases perm_lbm_json_and_fields perm_lbm_walls perm_lbm_mpi_same_K)
 else()

@@ -162,6 +162,27 @@ YAML
       fi
     done
     ls out/*.h5 out/*.xdmf > /dev/null ;;
+  config_comment_commands)
+    # Every command quoted in the example configurations' comments ("#   pore2field ..." and
+    # "#   /usr/bin/python3 scripts/..."), run as written from a folder holding config/ and
+    # scripts/: full size, so only in the Release suite (about a minute).
+    ln -s "$src/config" config
+    ln -s "$src/scripts" scripts
+    n=0
+    for f in "$src"/config/*.yaml; do
+      while IFS= read -r cmd; do
+        cmd=${cmd%%  #*}  # a trailing comment
+        n=$((n + 1))
+        case "$cmd" in
+          "pore2field "*) set -- ${cmd#pore2field }; run_p2f 0 "$@" ;;
+          "/usr/bin/python3 "*) out=$(eval "$cmd" 2>&1) || fail "'$cmd' (from $(basename "$f")) failed: $out" ;;
+          *) fail "$(basename "$f") quotes a command this test cannot run: '$cmd'" ;;
+        esac
+      done < <(sed -n 's/^#   \(.*\)$/\1/p' "$f" | sed 's/ *$//')
+    done
+    [ "$n" -ge 8 ] || fail "only $n commands found in the configurations' comments"
+    [ -s history.png ] && [ -s bidisperse.h5 ] && [ -s p2f_out/oedometer_consolidate.csv ] \
+      || fail "the quoted commands did not write what the comments say: $(ls . p2f_out)" ;;
   run_restart_continues)
     # A coupled run checkpointed mid-stage and restarted from the file alone (its stored
     # configuration) ends with the same time series, to the last digit printed.
