@@ -1,3 +1,5 @@
+# benchmarks/bench_cli.hpp for every benchmark.
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(linalg)
 add_subdirectory(perm)
 add_subdirectory(dem)

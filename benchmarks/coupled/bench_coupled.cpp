@@ -23,7 +23,8 @@
 #include "io/packing_file.hpp"
 #include "sim/coupled_flow.hpp"
 
-#include <CLI/CLI.hpp>
+#include "bench_cli.hpp"
+#include <optional>
 #include <algorithm>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -51,14 +52,7 @@ int main(int argc, char** argv) {
   app.add_option("coupling_threads", cp.threads, "Coupling threads (1, or 2: contacts beside the solve)")
       ->capture_default_str();
   app.footer("Environment: P2F_BENCH_HEADER (set: print the CSV header first)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const std::optional<int> rc = p2f::bench::parse_arguments(app, argc, argv)) return *rc;
   spdlog::set_level(spdlog::level::warn);
   const particles::Packing p = io::read_packing_any(packing_path);
   // The cost between remeshes: no remesh during the timed steps (a remesh costs first_mesh_s;

@@ -21,7 +21,8 @@
 #include "pfv/pore_geometry.hpp"
 #include "triangulation/triangulate.hpp"
 
-#include <CLI/CLI.hpp>
+#include "bench_cli.hpp"
+#include <optional>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -43,14 +44,7 @@ int main(int argc, char** argv) {
   app.add_option("solves", solves, "Solves per round")->capture_default_str();
   app.add_option("rounds", rounds, "Timed rounds")->capture_default_str();
   app.add_option("threads", threads, "Threads of the OpenMP team the solves run in")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const std::optional<int> rc = p2f::bench::parse_arguments(app, argc, argv)) return *rc;
   spdlog::set_level(spdlog::level::warn);
   const particles::Packing p = io::read_packing_any(packing_path);
   const triangulation::PoreMesh mesh = triangulation::triangulate(p);

@@ -28,7 +28,8 @@
 #include "particles/loose_cloud.hpp"
 #include "particles/psd.hpp"
 
-#include <CLI/CLI.hpp>
+#include "bench_cli.hpp"
+#include <optional>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -220,14 +221,7 @@ int main(int argc, char** argv) {
   app.footer("Environment: P2F_BENCH_HEADER (set: print the CSV header first); make: P2F_TARGET (target porosity),\n"
              "P2F_THREADS, P2F_MAX_OVERLAP, P2F_FRICTION_FACTOR, P2F_STRESS, P2F_CLOUD_POROSITY; time: P2F_DT (time step),\n"
              "P2F_BENCH_PHASES (set: time the phases of a step on stderr)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const std::optional<int> rc = p2f::bench::parse_arguments(app, argc, argv)) return *rc;
   try {
     if (*make_cmd) return make(make_kind, make_n, make_out, make_seed);
     if (*time_cmd) return time_run(time_path, time_steps, time_threads, time_warmup);

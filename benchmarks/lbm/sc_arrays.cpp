@@ -6,8 +6,9 @@
 /// (exit code 2).
 #include "lbm_cases.hpp"
 
-#include <CLI/CLI.hpp>
+#include "bench_cli.hpp"
 
+#include <optional>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -27,14 +28,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--offsets", offsets, "Sub-node offsets of the sphere centre along the diagonal")->capture_default_str();
   app.add_option("--tau", tau, "Relaxation time")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const std::optional<int> rc = p2f::bench::parse_arguments(app, argc, argv)) return *rc;
   start_parallel_runtime();
   if (world_rank() == 0)
     std::printf("c,n,offset,R,porosity_exact,porosity_lattice,K_over_a2,zick_homsy,ratio,iterations,seconds,ranks\n");

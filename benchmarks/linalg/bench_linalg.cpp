@@ -21,7 +21,8 @@
 #include "linalg/model_problems.hpp"
 #include "linalg/spd_solver.hpp"
 
-#include <CLI/CLI.hpp>
+#include "bench_cli.hpp"
+#include <optional>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -169,14 +170,7 @@ int main(int argc, char** argv) {
   for (const SolverKind kind : o.solvers) solvers.emplace_back(to_string(kind));
   CLI::App app{"bench_linalg: cost of the SPD solvers on PFV-shaped systems; one CSV row per (size, solver)"};
   add_options(app, o, sizes, solvers);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const std::optional<int> rc = p2f::bench::parse_arguments(app, argc, argv)) return *rc;
   try {
     o.sizes.clear();
     for (const double n : sizes) o.sizes.push_back(static_cast<std::int64_t>(n));

@@ -8,7 +8,8 @@
 /// Arguments are parsed by CLI11 (--help describes them); a malformed one is an error (exit
 /// code 2).
 
-#include <CLI/CLI.hpp>
+#include "bench_cli.hpp"
+#include <optional>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -34,14 +35,7 @@ int main(int argc, char** argv) {
   std::vector<double> sizes;
   CLI::App app{"bench_stream: how fast one core reads a buffer of each size; one CSV row per size"};
   app.add_option("bytes", sizes, "Buffer sizes [bytes] (default: 0.8e6 1.6e6 3.2e6 6.4e6 32e6)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const std::optional<int> rc = p2f::bench::parse_arguments(app, argc, argv)) return *rc;
   if (sizes.empty()) sizes = {0.8e6, 1.6e6, 3.2e6, 6.4e6, 32e6};
   fmt::print("bytes,us_per_pass,gb_per_s\n");
   for (const double bytes : sizes) {

@@ -19,7 +19,8 @@
 #include "pfv/permeability.hpp"
 #include "triangulation/triangulate.hpp"
 
-#include <CLI/CLI.hpp>
+#include "bench_cli.hpp"
+#include <optional>
 #include <fmt/format.h>
 
 #include <cstdlib>
@@ -45,14 +46,7 @@ int main(int argc, char** argv) {
   CLI::Option* header_opt =
       app.add_option("header", header, "Any value: print the CSV header first (as P2F_BENCH_HEADER=1 does)");
   app.footer("Environment: P2F_BENCH_HEADER (set: print the CSV header first)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::Success& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const std::optional<int> rc = p2f::bench::parse_arguments(app, argc, argv)) return *rc;
   const bool packing_given = packing_opt->count() > 0;
   const bool print_header = header_opt->count() > 0;
 

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string_view>
@@ -220,6 +221,18 @@ particles::Packing TextParser::finish() {
   return std::move(packing_);
 }
 
+/// Every word of `line` from position `from` on, up to `max` words, into `words` (cleared first).
+void split_words(std::string_view line, std::size_t from, std::size_t max, std::vector<Token>& words) {
+  words.clear();
+  for (std::size_t i = from; words.size() < max;) {
+    while (i < line.size() && is_blank(line[i])) ++i;
+    if (i == line.size()) break;
+    const std::size_t start = i;
+    while (i < line.size() && !is_blank(line[i])) ++i;
+    words.push_back({line.substr(start, i - start), start});
+  }
+}
+
 /// Parses a LAMMPS / LIGGGHTS text dump: `ITEM: TIMESTEP`, `ITEM: NUMBER OF ATOMS`,
 /// `ITEM: BOX BOUNDS` and `ITEM: ATOMS <columns>` sections, one snapshot after another.
 class DumpParser {
@@ -248,6 +261,7 @@ class DumpParser {
   std::size_t n_columns_ = 0;
   std::int64_t snapshots_ = 0;
   particles::Packing packing_;
+  std::vector<Token> words_;  ///< The words of the atom line being read.
 };
 
 double DumpParser::number(const Token& token, std::string_view key) const {
@@ -291,13 +305,7 @@ void DumpParser::item_line(std::string_view line, std::size_t pos) {
 void DumpParser::atoms_header(std::string_view line, std::size_t from) {
   while (from < line.size() && is_blank(line[from])) ++from;
   std::vector<Token> names;
-  for (std::size_t i = from;;) {
-    while (i < line.size() && is_blank(line[i])) ++i;
-    if (i == line.size()) break;
-    const std::size_t start = i;
-    while (i < line.size() && !is_blank(line[i])) ++i;
-    names.push_back({line.substr(start, i - start), start});
-  }
+  split_words(line, from, std::numeric_limits<std::size_t>::max(), names);
   auto find = [&](std::initializer_list<std::string_view> candidates, int& which) -> std::ptrdiff_t {
     which = 0;
     for (std::string_view c : candidates) {
@@ -333,14 +341,8 @@ void DumpParser::atom_line(std::string_view line) {
   std::array<double, 4> v{};
   // The columns of one atom line, up to the last one needed.
   const std::size_t needed = 1 + *std::max_element(column_.begin(), column_.end());
-  std::vector<Token> words;
-  for (std::size_t i = 0; words.size() < needed;) {
-    while (i < line.size() && is_blank(line[i])) ++i;
-    if (i == line.size()) break;
-    const std::size_t start = i;
-    while (i < line.size() && !is_blank(line[i])) ++i;
-    words.push_back({line.substr(start, i - start), start});
-  }
+  std::vector<Token>& words = words_;  // reused: one allocation for the whole dump
+  split_words(line, 0, needed, words);
   if (words.size() < needed)
     throw input_error(at(line.size()), "ATOMS", shown(line),
                       fmt::format("an atom line needs the {} columns of its ATOMS header, found {}", n_columns_, words.size()));
@@ -415,6 +417,20 @@ particles::Packing DumpParser::finish() {
   return std::move(packing_);
 }
 
+/// Feeds `text` to `parser` line by line (1-based numbers) and returns what it made of them.
+template <class Parser>
+particles::Packing parse_lines(Parser& parser, const std::string& text, const std::string& name) {
+  std::size_t start = 0;
+  int number = 0;
+  while (start < text.size()) {
+    if (number == INT_MAX) throw input_error({name}, "", "", "has too many lines");
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    parser.parse_line(std::string_view(text).substr(start, end - start), ++number);
+    start = end + 1;
+  }
+  return parser.finish();
+}
+
 /// The whole file as a string; InputError naming the file when it cannot be read.
 std::string read_whole_file(const std::string& path) {
   std::error_code ec;
@@ -431,15 +447,7 @@ std::string read_whole_file(const std::string& path) {
 
 particles::Packing parse_packing_text(const std::string& text, const std::string& name) {
   TextParser parser(name);
-  std::size_t start = 0;
-  int number = 0;
-  while (start < text.size()) {
-    if (number == INT_MAX) throw input_error({name}, "", "", "has too many lines");
-    const std::size_t end = std::min(text.find('\n', start), text.size());
-    parser.parse_line(std::string_view(text).substr(start, end - start), ++number);
-    start = end + 1;
-  }
-  return parser.finish();
+  return parse_lines(parser, text, name);
 }
 
 particles::Packing read_packing_text(const std::string& path) {
@@ -455,15 +463,7 @@ bool is_lammps_dump(std::string_view text) {
 
 particles::Packing parse_lammps_dump(const std::string& text, const std::string& name) {
   DumpParser parser(name);
-  std::size_t start = 0;
-  int number = 0;
-  while (start < text.size()) {
-    if (number == INT_MAX) throw input_error({name}, "", "", "has too many lines");
-    const std::size_t end = std::min(text.find('\n', start), text.size());
-    parser.parse_line(std::string_view(text).substr(start, end - start), ++number);
-    start = end + 1;
-  }
-  return parser.finish();
+  return parse_lines(parser, text, name);
 }
 
 void write_packing_text(const std::string& path, const particles::Packing& packing) {
