@@ -56,6 +56,7 @@ config::Scenario perm_scenario(const PermOptions& o) {
       {"flow.viscosity", o.viscosity, "--viscosity"},
       {"permeameter.pressure_drop", o.pressure_drop, "--dp"},
       {"permeameter.axes", axes_value(o.axis), "--axis"},
+      {"permeameter.tensor", o.tensor ? "true" : "false", "--tensor"},
       {"linear_solver.kind", solver_value(o.solver), "--solver"},
       {"linear_solver.relative_tolerance", fmt::format("{}", o.tolerance), "--tolerance"},
       {"linear_solver.direct_max_unknowns", perm_direct_max_unknowns, "perm"}};
@@ -94,6 +95,18 @@ nlohmann::json json_report(const PermOptions& o, const pfv::PermeabilityReport& 
     x["relative_residual"] = a.flow.solver.relative_residual;
     x["isolated_cells"] = a.flow.n_isolated_cells;
     j["axes"].push_back(x);
+  }
+  j["periodic"] = r.periodic;
+  if (r.tensor) {
+    const auto& t = *r.tensor;
+    nlohmann::json K = nlohmann::json::array(), dirs = nlohmann::json::array();
+    for (int a = 0; a < 3; ++a) {
+      K.push_back({t.K(a, 0), t.K(a, 1), t.K(a, 2)});
+      dirs.push_back({t.directions(0, a), t.directions(1, a), t.directions(2, a)});
+    }
+    j["tensor"] = {{"K", K}, {"full", t.full}, {"asymmetry", t.asymmetry},
+                   {"eigenvalues", {t.eigenvalues[0], t.eigenvalues[1], t.eigenvalues[2]}},
+                   {"principal_directions", dirs}};
   }
   put_estimates_and_times(j, r.estimates, read_s, r.times);
   return j;

@@ -39,6 +39,7 @@ struct PermOptions {
                                        ///< 3e-10; 1e-14 is below what CG reaches in double).
   std::string output;                  ///< Results file (.h5) with pressures and fluxes.
   bool json = false;
+  bool tensor = false;                 ///< The permeability tensor (permeameter.tensor).
   std::string model = "pfv";           ///< pfv (pore-scale finite volumes) or lbm (lattice Boltzmann).
   std::string walls = "slip";          ///< Lateral walls: slip or no-slip.
   double resolution = 8;               ///< lbm: lattice nodes per smallest sphere diameter.

@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
   auto* pm = app.add_subcommand("perm", "Permeability of a packing (HDF5 or x y z r text)");
   existing_file(pm->add_option("packing", perm_o.packing, "Packing file")->required());
   pm->add_option("--axis", perm_o.axis, "Flow axis: x, y, z or all")->capture_default_str();
+  pm->add_flag("--tensor", perm_o.tensor,
+               "Permeability tensor (permeameter.tensor): walled box, the diagonal (all three axes); a periodic "
+               "packing gives the full tensor with its eigenvalues and principal directions");
   pm->add_option("--viscosity", perm_o.viscosity, "Fluid viscosity (flow.viscosity): SI number or with units, e.g. 1e-3 or \"1 mPa*s\"")->capture_default_str();
   pm->add_option("--dp", perm_o.pressure_drop, "Pressure drop (permeameter.pressure_drop): SI number or with units, e.g. 1e4 or \"10 kPa\"")->capture_default_str();
   pm->add_option("--solver", perm_o.solver, "Linear solver: auto, cholmod or amg")->capture_default_str();

@@ -25,8 +25,19 @@ io::PoreFrame pore_frame(const particles::Packing& packing, const pfv::Permeabil
   f.throat_points = r.geometry.power_centre;
   const auto& th = r.geometry.throats;
   std::vector<double> g(th.size()), area(th.size()), rh(th.size());
+  const Vec3 edge = r.mesh.box.size();
   for (std::size_t t = 0; t < th.size(); ++t) {
-    f.throat_segments.push_back({th[t].cell_a, th[t].cell_b});
+    std::int64_t b = th[t].cell_b;
+    if (r.mesh.periodic) {  // a throat across a face ends at cell_b's translate
+      const int slot = r.mesh.neighbour_slot(th[t].cell_a, th[t].cell_b);
+      const auto& s = r.mesh.neighbour_shift[static_cast<std::size_t>(th[t].cell_a)][static_cast<std::size_t>(slot)];
+      if (s[0] != 0 || s[1] != 0 || s[2] != 0) {
+        b = static_cast<std::int64_t>(f.throat_points.size());
+        f.throat_points.push_back(r.geometry.power_centre[static_cast<std::size_t>(th[t].cell_b)] +
+                                  Vec3(s[0], s[1], s[2]).cwiseProduct(edge));
+      }
+    }
+    f.throat_segments.push_back({th[t].cell_a, b});
     g[t] = th[t].conductance;
     area[t] = th[t].fluid_area;
     rh[t] = th[t].hydraulic_radius;

@@ -19,6 +19,7 @@ void read_section(MapReader& r, pfv::PermeameterParams& p) {
   std::vector<double> axes(p.axes.begin(), p.axes.end());
   r.number_list("axes", axes, InRange{0, 2});
   p.axes.assign(axes.begin(), axes.end());
+  r.boolean("tensor", p.tensor);
   r.quantity("pressure_drop", p.pressure_drop, units::pressure, Positive{});
   r.quantity("fluid_density", p.fluid_density, units::density, Positive{});
   r.quantity("gravity", p.gravity, units::acceleration, Positive{});

@@ -46,6 +46,7 @@ void write_spheres(hid_t file, const detail::PackingArrays& a) {
   Handle box = detail::create_group(file, "/box");
   detail::write_doubles(file, "/box/lo", a.lo.data(), {3}, "m");
   detail::write_doubles(file, "/box/hi", a.hi.data(), {3}, "m");
+  detail::write_int64s(file, "/box/periodic", a.periodic.data(), {3}, "1");
   Handle spheres = detail::create_group(file, "/spheres");
   const hsize_t n = a.n();
   detail::write_int64s(file, "/spheres/id", a.id.data(), {n}, "1");
@@ -97,6 +98,10 @@ detail::PackingArrays read_arrays(hid_t file, const std::string& path) {
   a.position = detail::read_doubles(file, "/spheres/position");
   a.radius = detail::read_doubles(file, "/spheres/radius");
   a.id = detail::read_int64s(file, "/spheres/id");
+  if (detail::object_kind(file, "/box/periodic") != ObjectKind::none) {  // absent before periodic cells
+    require_shape(path, "/box/periodic", require_dataset(file, path, "/box/periodic", H5T_INTEGER), {3}, "");
+    a.periodic = detail::read_int64s(file, "/box/periodic");
+  }
   detail::check_packing_arrays(a, path);
   return a;
 }

@@ -102,6 +102,7 @@ class TextParser {
   void box_line(std::string_view line, std::size_t word);
   void sphere_line(std::string_view line);
   void format_line(std::string_view line, std::size_t word);
+  void periodic_line(std::string_view line, std::size_t word);
 
   const std::string& name_;
   int line_ = 0;
@@ -176,6 +177,22 @@ void TextParser::parse_line(std::string_view line, int number) {
     box_line(line, i);
   else if (line.substr(i, 6) == "format" && (i + 6 == line.size() || is_blank(line[i + 6])))
     format_line(line, i);
+  else if (line.substr(i, 8) == "periodic" && (i + 8 == line.size() || is_blank(line[i + 8])))
+    periodic_line(line, i);
+}
+
+void TextParser::periodic_line(std::string_view line, std::size_t word) {
+  // `# periodic x y z`: the axes along which the box is one period of the sample.
+  const Tokens t = tokenize(line, word + 8, 4);
+  if (t.count == 0 || t.count > 3)
+    throw input_error(at(t.count > 3 ? t.items[3].pos : t.end), "periodic", shown(span_of(line, t)),
+                      "a periodic line names 1 to 3 axes, e.g. '# periodic x y z'");
+  for (std::size_t k = 0; k < t.count; ++k) {
+    const std::string_view a = t.items[k].text;
+    if (a != "x" && a != "y" && a != "z")
+      throw input_error(at(t.items[k].pos), "periodic", shown(a), "must be x, y or z");
+    packing_.periodic[static_cast<std::size_t>(a[0] - 'x')] = true;
+  }
 }
 
 void TextParser::format_line(std::string_view line, std::size_t word) {
@@ -474,6 +491,12 @@ void write_packing_text(const std::string& path, const particles::Packing& packi
   fmt::format_to(it, "# pore2field packing: one sphere per line, x y z r [m]\n");
   fmt::format_to(it, "# box {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", a.lo[0], a.lo[1],
                  a.lo[2], a.hi[0], a.hi[1], a.hi[2]);
+  if (packing.any_periodic()) {
+    fmt::format_to(it, "# periodic");
+    for (std::size_t d = 0; d < 3; ++d)
+      if (packing.periodic[d]) fmt::format_to(it, " {}", "xyz"[d]);
+    fmt::format_to(it, "\n");
+  }
   for (std::size_t i = 0; i < a.n(); ++i)
     fmt::format_to(it, "{:.17g} {:.17g} {:.17g} {:.17g}\n", a.position[3 * i],
                    a.position[3 * i + 1], a.position[3 * i + 2], a.radius[i]);

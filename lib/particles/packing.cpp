@@ -9,11 +9,24 @@
 
 namespace p2f::particles {
 
+Box measure_box(const Packing& packing) {
+  Box box = packing.box;
+  const auto& r = packing.spheres.radius;
+  const Real margin = r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
+  for (int a = 0; a < 3; ++a)
+    if (packing.periodic[static_cast<std::size_t>(a)]) {
+      box.lo[a] -= margin;
+      box.hi[a] += margin;
+    }
+  return box;
+}
+
 Real porosity(const Packing& packing) {
   Real solid = 0.0;
   const auto& s = packing.spheres;
+  const Box box = measure_box(packing);
   for (std::size_t i = 0; i < s.n(); ++i)
-    solid += geometry::sphere_volume_in_box(s.position[i], s.radius[i], packing.box);
+    solid += geometry::sphere_volume_in_box(s.position[i], s.radius[i], box);
   return 1.0 - solid / packing.box.volume();
 }
 

@@ -4,6 +4,7 @@
 #include "core/types.hpp"
 #include "particles/particle_set.hpp"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -27,12 +28,24 @@ struct Packing {
   /// The box was not in the file: it is the spheres' bounding box (a text packing without a
   /// `# box` line), which is larger than the real one when the spheres overlap the walls.
   bool box_inferred = false;
+  /// Periodic axes: along a periodic axis the box is one period of an infinite sample, spheres
+  /// crossing its faces come back on the other side and there is no wall.
+  std::array<bool, 3> periodic{};
+
+  bool any_periodic() const { return periodic[0] || periodic[1] || periodic[2]; }
+  bool all_periodic() const { return periodic[0] && periodic[1] && periodic[2]; }
 };
 
 /// Porosity of the packing: 1 - (solid volume inside the box) / (box volume). Overlaps between
 /// spheres are counted twice (they are small in a DEM packing); spheres crossing the walls count
-/// only their part inside the box.
+/// only their part inside the box, spheres crossing a periodic face count whole (the part
+/// outside comes back through the opposite face).
 Real porosity(const Packing& packing);
+
+/// The box that the solid is measured in (porosity, wetted surface): the packing's box, widened
+/// along each periodic axis by the largest radius, so that a sphere crossing a periodic face
+/// counts whole.
+Box measure_box(const Packing& packing);
 
 /// Diameter d_p such that a mass fraction p (0..1) of the solid is finer [m].
 Real mass_quantile_diameter(const ParticleSet& spheres, Real p);

@@ -30,9 +30,10 @@ PackingMeasures measure_packing(const particles::Packing& packing) {
   m.n_spheres = static_cast<std::int64_t>(s.n());
   m.box_volume = packing.box.volume();
   Real solid = 0;
+  const Box box = particles::measure_box(packing);
   for (std::size_t i = 0; i < s.n(); ++i) {
-    solid += geometry::sphere_volume_in_box(s.position[i], s.radius[i], packing.box);
-    m.wetted_area += geometry::sphere_area_in_box(s.position[i], s.radius[i], packing.box);
+    solid += geometry::sphere_volume_in_box(s.position[i], s.radius[i], box);
+    m.wetted_area += geometry::sphere_area_in_box(s.position[i], s.radius[i], box);
   }
   m.void_volume = m.box_volume - solid;
   m.porosity = m.void_volume / m.box_volume;
@@ -86,6 +87,39 @@ AxisPermeability permeability_from_flow(FlowSolution flow, int axis, const Box& 
   return r;
 }
 
+namespace {
+
+/// The periodic problem: the tensor, and the axes asked for as permeameter-like rows.
+void measure_periodic(PermeabilityReport& r, const FlowParams& flow, const PermeameterParams& permeameter,
+                      const linalg::SolverParams& solver) {
+  r.periodic = true;
+  PeriodicFlow f = solve_periodic(r.mesh, r.geometry, permeameter.pressure_drop, solver);
+  for (const auto& [name, seconds] : f.times.phases()) r.times.add(name, seconds);
+  r.n_pores = f.n_unknowns + f.n_clusters;
+  r.tensor = make_tensor(periodic_permeability(f, r.mesh.box, flow.viscosity, permeameter.pressure_drop), true);
+  std::vector<int> axes = permeameter.axes;
+  if (permeameter.tensor) axes = {0, 1, 2};
+  for (int axis : axes) {
+    const auto b = static_cast<std::size_t>(axis);
+    FlowSolution s;
+    s.cell_pressure = std::move(f.cell_pressure[b]);
+    s.throat_flux = std::move(f.throat_flux[b]);
+    s.face_inflow[2 * b] = f.face_flux[b][axis];
+    s.face_inflow[2 * b + 1] = -f.face_flux[b][axis];
+    s.n_unknowns = f.n_unknowns;
+    s.n_isolated_cells = f.n_isolated_cells;
+    s.isolated = f.isolated;
+    s.isolated_void_volume = f.isolated_void_volume;
+    s.mass_balance_error = f.mass_balance[b];
+    s.solver = f.solver;
+    AxisPermeability a = permeability_from_flow(std::move(s), axis, r.mesh.box, flow, permeameter, r.measures);
+    a.mass_balance = f.mass_balance[b];  // the pores' net flows: there is no second face to compare
+    r.axes.push_back(std::move(a));
+  }
+}
+
+}  // namespace
+
 PermeabilityReport measure_permeability(const particles::Packing& packing, const FlowParams& flow,
                                         const PermeameterParams& permeameter,
                                         const linalg::SolverParams& solver, Progress* progress) {
@@ -110,17 +144,28 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
   r.geometry_summary = r.geometry.summary();
   if (progress) progress->update(2);
 
-  PoreFlow steady(r.mesh, r.geometry, solver);
-  r.n_pores = steady.n_pores();
-  for (int axis : permeameter.axes) {
-    FlowSolution f = steady.solve(permeameter_conditions(axis, permeameter.pressure_drop));
-    r.times.add("assemble", f.assemble_s);
-    if (r.axes.empty()) r.times.add("analyse", f.solver.analyse_s);  // once per pattern
-    r.times.add("factorise", f.solver.factorise_s);
-    r.times.add("solve", f.solver.solve_s);
-    r.times.add("fluxes", f.flux_s);
-    r.axes.push_back(permeability_from_flow(std::move(f), axis, packing.box, flow, permeameter, r.measures));
-    if (progress) progress->update(2 + static_cast<std::int64_t>(r.axes.size()));
+  if (r.mesh.periodic) {
+    measure_periodic(r, flow, permeameter, solver);
+  } else {
+    std::vector<int> axes = permeameter.axes;
+    if (permeameter.tensor) axes = {0, 1, 2};
+    PoreFlow steady(r.mesh, r.geometry, solver);
+    r.n_pores = steady.n_pores();
+    for (int axis : axes) {
+      FlowSolution f = steady.solve(permeameter_conditions(axis, permeameter.pressure_drop));
+      r.times.add("assemble", f.assemble_s);
+      if (r.axes.empty()) r.times.add("analyse", f.solver.analyse_s);  // once per pattern
+      r.times.add("factorise", f.solver.factorise_s);
+      r.times.add("solve", f.solver.solve_s);
+      r.times.add("fluxes", f.flux_s);
+      r.axes.push_back(permeability_from_flow(std::move(f), axis, packing.box, flow, permeameter, r.measures));
+      if (progress) progress->update(2 + static_cast<std::int64_t>(r.axes.size()));
+    }
+    if (permeameter.tensor) {
+      Eigen::Matrix3d K = Eigen::Matrix3d::Zero();
+      for (const auto& a : r.axes) K(a.axis, a.axis) = a.K;
+      r.tensor = make_tensor(K, false);
+    }
   }
   if (progress) progress->finish();
   return r;
@@ -153,14 +198,32 @@ std::string estimates_text(const std::string& model, const std::vector<Estimate>
   return out;
 }
 
+std::string tensor_text(const PermeabilityTensor& t) {
+  std::string out = fmt::format("permeability tensor [m^2] ({}):\n",
+                                t.full ? "periodic cell, one factorisation, three solves"
+                                       : "walled box: the diagonal, one permeameter per axis");
+  for (int a = 0; a < 3; ++a)
+    out += fmt::format("  {:>14.6e} {:>14.6e} {:>14.6e}\n", t.K(a, 0), t.K(a, 1), t.K(a, 2));
+  if (t.full) {
+    out += fmt::format("  {:<26} {:.2e}\n", "asymmetry |K-K^T|/|K|", t.asymmetry);
+    out += fmt::format("  {:<26} {:.6e} {:.6e} {:.6e} m^2\n", "eigenvalues", t.eigenvalues[0], t.eigenvalues[1],
+                       t.eigenvalues[2]);
+    for (int e = 0; e < 3; ++e)
+      out += fmt::format("  {:<26} ({:+.4f}, {:+.4f}, {:+.4f})\n", e == 0 ? "principal directions" : "",
+                         t.directions(0, e), t.directions(1, e), t.directions(2, e));
+  }
+  return out;
+}
+
 std::string report_text(const PermeabilityReport& r) {
   const auto& m = r.measures;
   std::string out;
   auto row = [&out](const std::string& k, const std::string& v) { out += fmt::format("  {:<26} {}\n", k, v); };
   row("spheres", fmt::format("{} ({} hidden)", m.n_spheres, r.n_hidden_spheres));
-  row("box", fmt::format("[{:.6g}, {:.6g}, {:.6g}] .. [{:.6g}, {:.6g}, {:.6g}] m{}", r.box.lo.x(), r.box.lo.y(),
+  row("box", fmt::format("[{:.6g}, {:.6g}, {:.6g}] .. [{:.6g}, {:.6g}, {:.6g}] m{}{}", r.box.lo.x(), r.box.lo.y(),
                          r.box.lo.z(), r.box.hi.x(), r.box.hi.y(), r.box.hi.z(),
-                         r.box_inferred ? " (inferred: the spheres' bounding box)" : ""));
+                         r.box_inferred ? " (inferred: the spheres' bounding box)" : "",
+                         r.periodic ? " (periodic along x, y, z)" : ""));
   row("cells / pores / throats", fmt::format("{} / {} / {}", r.n_cells, r.n_pores, r.n_throats));
   row("porosity", fmt::format("{:.6f}", m.porosity));
   row("D* = V_void / S_wetted", fmt::format("{:.6g} m", m.d_star));
@@ -173,6 +236,7 @@ std::string report_text(const PermeabilityReport& r) {
       row("isolated cells", fmt::format("{} ({:.3e} m^3 of void, no flux)", a.flow.n_isolated_cells,
                                         a.flow.isolated_void_volume));
   }
+  if (r.tensor) out += tensor_text(*r.tensor);
   if (!r.axes.empty()) out += estimates_text("PFV", r.estimates, r.axes.front().K);
   out += fmt::format("  {:<26} {}\n", "geometry", r.geometry_summary);
   return out;

@@ -8,8 +8,10 @@
 #include "core/timer.hpp"
 #include "pfv/pore_flow.hpp"
 #include "pfv/permeameter_params.hpp"
+#include "pfv/permeability_tensor.hpp"
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,13 +79,18 @@ struct PermeabilityReport {
   std::int64_t n_pores = 0;       ///< Cells merged where power centres coincide.
   std::int64_t n_throats = 0;
   std::string geometry_summary;   ///< Merged, blocked and degenerate counts.
+  bool periodic = false;          ///< A periodic cell (the pressure jumps of a mean gradient).
+  /// The tensor: asked for (walled: the diagonal) or periodic (all nine components).
+  std::optional<PermeabilityTensor> tensor;
   PhaseTimes times;               ///< triangulate, geometry, assemble, analyse, factorise, solve, fluxes [s].
   PoreGeometry geometry;          ///< Kept for output files.
   triangulation::PoreMesh mesh;   ///< Kept for output files.
 };
 
 /// The whole permeameter: triangulation, pore geometry, one pressure solve per axis (one mesh,
-/// one sparsity pattern, one symbolic analysis), K, K*, estimates, timings. `progress`, when
+/// one sparsity pattern, one symbolic analysis), K, K*, estimates, timings. A periodic packing
+/// (all three axes) gets the periodic problem instead: one factorisation, three solves, the
+/// full tensor (permeability_tensor.hpp); the axes asked for are its diagonal. `progress`, when
 /// given, counts the phases: triangulation, geometry, then one solve per axis (2 + axes).
 PermeabilityReport measure_permeability(const particles::Packing& packing, const FlowParams& flow,
                                         const PermeameterParams& permeameter,
@@ -94,6 +101,10 @@ std::string axis_text(int axis, Real K, Real K_star, Real conductivity, Real q_i
 
 /// The estimates table, "<model>/estimate" against `K_model` (the PFV and LBM reports).
 std::string estimates_text(const std::string& model, const std::vector<Estimate>& estimates, double K_model);
+
+/// The tensor as text: its rows; for a full one also the asymmetry, eigenvalues and principal
+/// directions.
+std::string tensor_text(const PermeabilityTensor& t);
 
 /// The measurement as text (the perm command and the permeameter stage print the same):
 /// counts, porosity, D*, d10 and Sauter diameter; per axis K, K*, k, Q_in / Q_out, mass

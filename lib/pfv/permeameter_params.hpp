@@ -12,6 +12,9 @@ namespace p2f::pfv {
 struct PermeameterParams {
   /// Flow axes to measure: any of 0 (x), 1 (y), 2 (z).
   std::vector<int> axes{2};
+  /// Report the permeability tensor: walled, its diagonal (all three axes); a periodic cell
+  /// always gives the full tensor (one factorisation, three solves).
+  bool tensor = false;
   /// Pressure drop p_in - p_out between the min and max faces of the axis [Pa], > 0.
   Real pressure_drop = 1.0;
   /// Fluid density for the hydraulic conductivity k = K rho g / mu [kg/m^3], > 0.

@@ -162,9 +162,14 @@ std::string PoreGeometry::summary() const {
                      negligible_conductance_ratio, n_negative_void);
 }
 
-PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::ParticleSet& sp,
+PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::ParticleSet& spheres,
                                    const FlowParams& params, std::vector<ThroatShares>* shares) {
   params.validate();
+  // A periodic mesh's vertices are images of the spheres: its geometry reads their centres.
+  const particles::ParticleSet images =
+      mesh.periodic ? triangulation::image_spheres(mesh, spheres) : particles::ParticleSet{};
+  const particles::ParticleSet& sp = mesh.periodic ? images : spheres;
+  const Vec3 edge = mesh.box.size();
   const std::size_t n = mesh.n_cells();
   PoreGeometry g;
   g.power_centre.resize(n);
@@ -222,7 +227,11 @@ PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::Partic
     for (int m = 0, q = 0; m < 4; ++m)
       if (m != slot) facet[static_cast<std::size_t>(q++)] = mesh.cell_vertices[k][static_cast<std::size_t>(m)];
     const Vec3& pa = g.power_centre[k];
-    const Vec3& pb = g.power_centre[static_cast<std::size_t>(th.cell_b)];
+    Vec3 pb = g.power_centre[static_cast<std::size_t>(th.cell_b)];
+    if (mesh.periodic) {  // cell_b's translate next to cell_a
+      const auto& shift = mesh.neighbour_shift[k][static_cast<std::size_t>(slot)];
+      pb += Vec3(shift[0], shift[1], shift[2]).cwiseProduct(edge);
+    }
     const CellIndex a = th.cell_a, b = th.cell_b;
     ThroatShares* share = shares ? &(*shares)[t] : nullptr;
     const bool merged = (pa - pb).norm() <= merge_length;
@@ -246,6 +255,9 @@ PoreGeometry compute_pore_geometry(const PoreMesh& mesh, const particles::Partic
       const Vec3 inside = is_wall(opposite) ? project_onto_wall(base, wall_of(opposite), mesh.box)
                                             : sp.position[static_cast<std::size_t>(opposite)];
       if (share->area_vector.dot(inside - base) > 0) share->area_vector = -share->area_vector;
+      if (mesh.periodic)
+        for (int m = 0; m < share->n_spheres; ++m)
+          share->sphere[static_cast<std::size_t>(m)] = mesh.sphere_of(share->sphere[static_cast<std::size_t>(m)]);
     }
   }
   std::vector<CellIndex> parent(n);

@@ -5,7 +5,9 @@ namespace p2f::sim {
 io::PoreFrame pore_mesh_frame(const triangulation::PoreMesh& mesh, const particles::ParticleSet& s) {
   using namespace triangulation;
   io::PoreFrame f;
-  f.points = s.position;
+  // A periodic mesh's vertices are sphere images: its cells are drawn whole, those that cross
+  // a face of the box sticking out of it.
+  f.points = mesh.periodic ? image_spheres(mesh, s).position : s.position;
   f.cells.reserve(mesh.n_cells());
   for (std::size_t k = 0; k < mesh.n_cells(); ++k) {
     const auto& v = mesh.cell_vertices[k];
@@ -13,7 +15,7 @@ io::PoreFrame pore_mesh_frame(const triangulation::PoreMesh& mesh, const particl
     int n_spheres = 0;
     for (VertexRef x : v)
       if (!is_wall(x)) {
-        centroid += s.position[static_cast<std::size_t>(x)];
+        centroid += f.points[static_cast<std::size_t>(x)];
         ++n_spheres;
       }
     centroid /= n_spheres;

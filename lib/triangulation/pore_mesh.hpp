@@ -6,9 +6,15 @@
 /// represented in the triangulation by a huge sphere tangent to the wall plane from outside, so
 /// cells with 1 to 3 wall vertices are the boundary ("fictitious") cells between the spheres and
 /// the walls. Cells whose four vertices are walls carry no pore and are left out.
+///
+/// A periodic mesh (a triply periodic packing) has no wall: it is the periodic regular
+/// triangulation, one cell per class of translates. A cell's vertices are then images of spheres
+/// (a sphere and an integer offset in box edges, see PoreMesh::images), and a neighbour across a
+/// face of the box is the translate of a cell of the mesh (PoreMesh::neighbour_shift).
 
 #include "core/box_faces.hpp"
 #include "core/types.hpp"
+#include "particles/particle_set.hpp"
 
 #include <array>
 #include <cstdint>
@@ -53,6 +59,14 @@ struct TriangulationParams {
   void validate() const;
 };
 
+/// A vertex of a periodic cell: sphere `sphere` translated by `offset` box edges.
+struct Image {
+  std::int32_t sphere = 0;
+  std::array<std::int32_t, 3> offset{};
+};
+/// A lattice translation in box edges.
+using Shift = std::array<std::int8_t, 3>;
+
 /// The pore mesh. Cell k has vertices cell_vertices[k][0..3]; the neighbour opposite vertex i
 /// is cell_neighbours[k][i] (no_cell when it is outside the mesh); facet (k, i) is the
 /// triangle of the three other vertices.
@@ -63,8 +77,16 @@ struct PoreMesh {
   std::vector<std::uint8_t> cell_walls;              ///< Bit w set when wall w is a vertex.
   std::vector<std::int32_t> hidden_spheres;          ///< Spheres with an empty power cell.
   std::int64_t n_sphere_vertices = 0;                ///< Spheres that are vertices.
+  /// Periodic mesh (all three axes): cell vertices index `images`, and the neighbour opposite
+  /// vertex i of cell k is cell_neighbours[k][i] translated by neighbour_shift[k][i] box edges.
+  /// Both are empty for a walled mesh.
+  bool periodic = false;
+  std::vector<Image> images;
+  std::vector<std::array<Shift, 4>> neighbour_shift;
 
   std::size_t n_cells() const { return cell_vertices.size(); }
+  /// The sphere of vertex v (a sphere vertex: v >= 0): v itself, or its image's sphere.
+  std::int32_t sphere_of(VertexRef v) const { return periodic ? images[static_cast<std::size_t>(v)].sphere : v; }
   /// Number of wall vertices of cell k (0..3).
   int n_wall_vertices(CellIndex k) const;
   /// Index i such that cell_neighbours[k][i] == j; -1 when j is not a neighbour of k.
@@ -73,9 +95,15 @@ struct PoreMesh {
   std::int64_t n_inner_facets() const;
 
   /// Checks the structure: neighbour relations symmetric, shared facets with the same three
-  /// vertices, sphere indices in range, no duplicated vertex in a cell. Returns an empty string
+  /// vertices (periodic: the same images once the neighbour is shifted, and opposite shifts
+  /// both ways), sphere indices in range, no duplicated vertex in a cell. Returns an empty string
   /// when valid, else the first problem found.
   std::string check_invariants(std::size_t n_spheres) const;
 };
+
+/// The spheres at the vertices of a periodic mesh: one per image, at the sphere's centre plus
+/// its offset times the box edges (the pore geometry of a periodic mesh reads these instead of
+/// the packing's spheres). Only centres and radii are set.
+particles::ParticleSet image_spheres(const PoreMesh& mesh, const particles::ParticleSet& spheres);
 
 }  // namespace p2f::triangulation

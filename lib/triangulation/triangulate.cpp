@@ -5,6 +5,10 @@
 #include "core/error.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Periodic_3_regular_triangulation_3.h>
+#include <CGAL/Periodic_3_regular_triangulation_traits_3.h>
+#include <CGAL/Periodic_3_triangulation_ds_cell_base_3.h>
+#include <CGAL/Periodic_3_triangulation_ds_vertex_base_3.h>
 #include <CGAL/Regular_triangulation_3.h>
 #include <CGAL/Regular_triangulation_cell_base_3.h>
 #include <CGAL/Regular_triangulation_vertex_base_3.h>
@@ -13,8 +17,10 @@
 #include <CGAL/version.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -33,6 +39,17 @@ using Regular = CGAL::Regular_triangulation_3<Kernel, Tds>;
 using WeightedPoint = Regular::Weighted_point;
 using BarePoint = Kernel::Point_3;
 
+// The periodic regular triangulation (CGAL 5.5: a cubic domain, weights below 1/64 of its
+// squared edge).
+using PeriodicTraits = CGAL::Periodic_3_regular_triangulation_traits_3<Kernel>;
+using PeriodicVertex = CGAL::Regular_triangulation_vertex_base_3<PeriodicTraits,
+                                                                 CGAL::Periodic_3_triangulation_ds_vertex_base_3<>>;
+using PeriodicCell = CGAL::Triangulation_cell_base_with_info_3<
+    CellIndex, PeriodicTraits,
+    CGAL::Regular_triangulation_cell_base_3<PeriodicTraits, CGAL::Periodic_3_triangulation_ds_cell_base_3<>>>;
+using PeriodicTds = CGAL::Triangulation_data_structure_3<PeriodicVertex, PeriodicCell>;
+using Periodic = CGAL::Periodic_3_regular_triangulation_3<PeriodicTraits, PeriodicTds>;
+
 void check_input(const particles::Packing& packing) {
   const auto& s = packing.spheres;
   if (!packing.box.is_valid())
@@ -44,6 +61,7 @@ void check_input(const particles::Packing& packing) {
     if (!s.position[i].allFinite() || !std::isfinite(s.radius[i]) || s.radius[i] <= 0)
       throw InputError(fmt::format("triangulation: sphere {} (id {}) has a non-finite centre or a radius <= 0",
                                    i, s.id[i]));
+    if (packing.all_periodic()) continue;
     if ((s.position[i].array() < packing.box.lo.array()).any() ||
         (s.position[i].array() > packing.box.hi.array()).any())
       throw InputError(fmt::format(
@@ -94,9 +112,145 @@ double bare_insertion_seconds(const particles::Packing& packing, const Triangula
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+namespace {
+
+/// The periodic cell's edge: the box must be a cube (CGAL 5.5's periodic triangulations), to
+/// 1e-12 relative (the x edge is used for all three).
+Real cubic_edge(const Box& box) {
+  const Vec3 e = box.size();
+  if (std::abs(e.y() - e.x()) > 1e-12 * e.x() || std::abs(e.z() - e.x()) > 1e-12 * e.x())
+    throw InputError(fmt::format(
+        "periodic triangulation: the box is {:g} x {:g} x {:g} m, not a cube: the periodic pore mesh "
+        "(CGAL's Periodic_3_regular_triangulation_3) needs a cubic cell", e.x(), e.y(), e.z()));
+  return e.x();
+}
+
+/// Sphere i's centre wrapped into [lo, lo + L) along each axis, and the number of edges it was
+/// moved by (wrapped = given - wraps L).
+std::pair<Vec3, std::array<std::int32_t, 3>> wrap(const Vec3& p, const Box& box, Real L) {
+  Vec3 w;
+  std::array<std::int32_t, 3> n{};
+  for (int a = 0; a < 3; ++a) {
+    const Real k = std::floor((p[a] - box.lo[a]) / L);
+    if (std::abs(k) > 1e6)
+      throw InputError(fmt::format("periodic triangulation: a centre at {} m on axis {} is more than 1e6 cells "
+                                   "from the box", p[a], "xyz"[a]));
+    n[static_cast<std::size_t>(a)] = static_cast<std::int32_t>(k);
+    w[a] = p[a] - k * L;
+    if (w[a] >= box.lo[a] + L) {  // round-off at the upper face
+      w[a] = box.lo[a];
+      ++n[static_cast<std::size_t>(a)];
+    }
+    if (w[a] < box.lo[a]) w[a] = box.lo[a];
+  }
+  return {w, n};
+}
+
+PoreMesh triangulate_periodic(const particles::Packing& packing) {
+  const auto& s = packing.spheres;
+  const Box& box = packing.box;
+  const Real L = cubic_edge(box);
+  std::vector<WeightedPoint> points;
+  std::vector<std::array<std::int32_t, 3>> wraps(s.n());
+  points.reserve(s.n());
+  for (std::size_t i = 0; i < s.n(); ++i) {
+    if (!(s.radius[i] < L / 8))
+      throw InputError(fmt::format(
+          "periodic triangulation: sphere {} (id {}) has radius {:g} m, not below 1/8 of the cell edge "
+          "{:g} m (CGAL's periodic triangulation requires it): use a larger periodic cell, e.g. the "
+          "unit cell of an array repeated 5 times along each axis", i, s.id[i], s.radius[i], L));
+    const auto [w, n] = wrap(s.position[i], box, L);
+    wraps[i] = n;
+    points.emplace_back(BarePoint(w.x(), w.y(), w.z()), s.radius[i] * s.radius[i]);
+  }
+  // Sphere of each vertex, found by its exact weighted point.
+  std::vector<std::pair<std::array<double, 4>, std::int32_t>> lookup(s.n());
+  for (std::size_t i = 0; i < s.n(); ++i) {
+    const auto& p = points[i];
+    lookup[i] = {{p.x(), p.y(), p.z(), p.weight()}, static_cast<std::int32_t>(i)};
+  }
+  std::sort(lookup.begin(), lookup.end());
+  auto sphere_of = [&](const WeightedPoint& p) {
+    const std::array<double, 4> key{p.x(), p.y(), p.z(), p.weight()};
+    const auto it = std::lower_bound(lookup.begin(), lookup.end(), std::make_pair(key, std::int32_t{-1}));
+    if (it == lookup.end() || it->first != key) throw RunError("periodic triangulation: a vertex matches no sphere");
+    return it->second;
+  };
+
+  Periodic pt(Periodic::Iso_cuboid(box.lo.x(), box.lo.y(), box.lo.z(), box.lo.x() + L, box.lo.y() + L,
+                                   box.lo.z() + L));
+  pt.insert(points.begin(), points.end(), true);  // dummy points first: a 1-sheeted covering at once
+  if (!pt.is_1_cover())
+    throw InputError(fmt::format("periodic triangulation: {} spheres are too few for a periodic pore mesh of "
+                                 "this cell (CGAL could not reach its 1-sheeted covering); use a larger cell",
+                                 s.n()));
+  PoreMesh mesh;
+  mesh.box = Box{box.lo, box.lo + Vec3::Constant(L)};
+  mesh.periodic = true;
+  std::vector<char> is_vertex(s.n(), 0);
+  for (auto v = pt.vertices_begin(); v != pt.vertices_end(); ++v) {
+    const std::int32_t i = sphere_of(v->point());
+    if (!is_vertex[static_cast<std::size_t>(i)]) ++mesh.n_sphere_vertices;
+    is_vertex[static_cast<std::size_t>(i)] = 1;
+  }
+  for (std::size_t i = 0; i < s.n(); ++i)
+    if (!is_vertex[i]) mesh.hidden_spheres.push_back(static_cast<std::int32_t>(i));
+
+  CellIndex next = 0;
+  for (auto c = pt.cells_begin(); c != pt.cells_end(); ++c) c->info() = next++;
+  const auto n = static_cast<std::size_t>(next);
+  mesh.cell_vertices.resize(n);
+  mesh.cell_neighbours.resize(n);
+  mesh.cell_walls.assign(n, 0);
+  mesh.neighbour_shift.resize(n);
+  // Images numbered in order of first appearance; key (sphere, offset + 2 per axis in 0..4).
+  std::unordered_map<std::uint64_t, std::int32_t> image_of;
+  image_of.reserve(s.n() * 3 / 2);
+  auto image = [&](std::int32_t sphere, const Periodic::Offset& off) {
+    const std::array<int, 3> o{off.x(), off.y(), off.z()};
+    for (int a : o)
+      if (a < -2 || a > 2) throw RunError("periodic triangulation: an offset outside [-2, 2]");
+    const std::uint64_t key = static_cast<std::uint64_t>(sphere) * 125 +
+                              static_cast<std::uint64_t>((o[0] + 2) * 25 + (o[1] + 2) * 5 + (o[2] + 2));
+    const auto [it, added] = image_of.try_emplace(key, static_cast<std::int32_t>(mesh.images.size()));
+    if (added) {
+      const auto& w = wraps[static_cast<std::size_t>(sphere)];
+      mesh.images.push_back(Image{sphere, {o[0] - w[0], o[1] - w[1], o[2] - w[2]}});
+    }
+    return it->second;
+  };
+  for (auto c = pt.cells_begin(); c != pt.cells_end(); ++c) {
+    const auto k = static_cast<std::size_t>(c->info());
+    for (int i = 0; i < 4; ++i) {
+      const auto pp = pt.periodic_point(c, i);
+      mesh.cell_vertices[k][static_cast<std::size_t>(i)] = image(sphere_of(pp.first), pp.second);
+      const auto nb = c->neighbor(i);
+      mesh.cell_neighbours[k][static_cast<std::size_t>(i)] = nb->info();
+      const int shared = (i + 1) % 4;
+      const auto here = pt.periodic_point(c, shared).second;
+      const auto there = pt.periodic_point(nb, nb->index(c->vertex(shared))).second;
+      mesh.neighbour_shift[k][static_cast<std::size_t>(i)] =
+          Shift{static_cast<std::int8_t>(here.x() - there.x()), static_cast<std::int8_t>(here.y() - there.y()),
+                static_cast<std::int8_t>(here.z() - there.z())};
+    }
+  }
+#ifndef NDEBUG
+  if (!pt.is_valid()) throw RunError("periodic triangulation: CGAL reports an invalid triangulation");
+  if (const std::string problem = mesh.check_invariants(s.n()); !problem.empty())
+    throw RunError("periodic triangulation: invariant broken: " + problem);
+#endif
+  return mesh;
+}
+
+}  // namespace
+
 PoreMesh triangulate(const particles::Packing& packing, const TriangulationParams& params) {
   params.validate();
   check_input(packing);
+  if (packing.any_periodic() && !packing.all_periodic())
+    throw InputError("triangulation: the packing is periodic along some axes only; the pore mesh is either "
+                     "walled (no periodic axis) or periodic along all three");
+  if (packing.all_periodic()) return triangulate_periodic(packing);
   const auto& s = packing.spheres;
   auto points = weighted_points(packing, params);
   Regular rt;

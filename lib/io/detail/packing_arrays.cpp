@@ -29,6 +29,11 @@ void check_box(const PackingArrays& a, const std::string& file) {
       throw input_error({file}, item("/box/hi", d), fmt::format("{}", a.hi[d]),
                         fmt::format("the box edge along {} must be finite", axis[d]));
   }
+  if (a.periodic.size() != 3)
+    throw input_error({file}, "/box/periodic", fmt::format("shape ({})", a.periodic.size()), "must have shape (3)");
+  for (std::size_t d = 0; d < 3; ++d)
+    if (a.periodic[d] != 0 && a.periodic[d] != 1)
+      throw input_error({file}, item("/box/periodic", d), std::to_string(a.periodic[d]), "must be 0 or 1");
 }
 
 void check_spheres(const PackingArrays& a, const std::string& file) {
@@ -69,6 +74,7 @@ PackingArrays to_arrays(const particles::Packing& packing) {
     for (std::size_t d = 0; d < 3; ++d) a.position[3 * i + d] = s.position[i][static_cast<int>(d)];
   a.radius = s.radius;
   a.id = s.id;
+  for (std::size_t d = 0; d < 3; ++d) a.periodic[d] = packing.periodic[d] ? 1 : 0;
   return a;
 }
 
@@ -89,6 +95,7 @@ particles::Packing from_arrays(const PackingArrays& a) {
   particles::Packing packing;
   packing.box.lo = Vec3(a.lo[0], a.lo[1], a.lo[2]);
   packing.box.hi = Vec3(a.hi[0], a.hi[1], a.hi[2]);
+  for (std::size_t d = 0; d < 3; ++d) packing.periodic[d] = a.periodic[d] != 0;
   for (std::size_t i = 0; i < a.n(); ++i)
     packing.spheres.add(Vec3(a.position[3 * i], a.position[3 * i + 1], a.position[3 * i + 2]),
                         a.radius[i], 0.0, a.id[i]);

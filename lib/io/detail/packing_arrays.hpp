@@ -17,6 +17,7 @@ struct PackingArrays {
   std::vector<double> position;        ///< /spheres/position (N, 3) [m].
   std::vector<double> radius;          ///< /spheres/radius (N) [m].
   std::vector<std::int64_t> id;        ///< /spheres/id (N).
+  std::vector<std::int64_t> periodic{0, 0, 0};  ///< /box/periodic (3): 1 along a periodic axis.
 
   /// Number of spheres N.
   std::size_t n() const { return id.size(); }

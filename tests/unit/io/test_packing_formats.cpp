@@ -120,3 +120,27 @@ TEST_CASE("io: read_packing_any reads a dump by its content", "[io]") {
   const particles::Packing p = io::read_packing_any(dir.file("post.dump"));
   CHECK(p.spheres.n() == 3);
 }
+
+TEST_CASE("io: a periodic packing keeps its periodic axes in text and HDF5 files", "[io][periodic]") {
+  const particles::Packing p =
+      io::parse_packing_text("# box 0 0 0 4 4 4\n# periodic x z\n1 1 1 0.5\n3.9 2 2 0.5\n", "p.txt");
+  CHECK(p.periodic == std::array<bool, 3>{true, false, true});
+  CHECK(p.any_periodic());
+  CHECK_FALSE(p.all_periodic());
+  // A sphere crossing the periodic x faces counts whole, one crossing a z face too; none
+  // crosses the walled y faces.
+  CHECK(particles::porosity(p) == Approx(1 - 2 * 4.0 / 3 * 3.14159265358979 * 0.125 / 64).epsilon(1e-12));
+  io::test::TempDir dir;
+  io::write_packing_text(dir.file("p.txt"), p);
+  CHECK(io::read_packing_any(dir.file("p.txt")).periodic == p.periodic);
+  io::write_packing(dir.file("p.h5"), p, io::FileMetadata{});
+  CHECK(io::read_packing(dir.file("p.h5")).periodic == p.periodic);
+  // Walled files say nothing and read as walled.
+  particles::Packing w = p;
+  w.periodic = {};
+  io::write_packing(dir.file("w.h5"), w, io::FileMetadata{});
+  CHECK_FALSE(io::read_packing(dir.file("w.h5")).any_periodic());
+  CHECK(error_of("# periodic x w\n1 1 1 0.5\n", "q.txt").find("q.txt:1:14: periodic = w (must be x, y or z)") !=
+        std::string::npos);
+  CHECK(error_of("# periodic\n1 1 1 0.5\n", "q.txt").find("names 1 to 3 axes") != std::string::npos);
+}

@@ -1,0 +1,211 @@
+// The periodic cell's pressure problem and the permeability tensor (pfv/permeability_tensor.hpp):
+// ordered arrays against Zick & Homsy's exact Stokes values and against the walled permeameter
+// with its wall layer extrapolated away, the exact symmetries of the periodic problem (cubic
+// isotropy, cell size, translation, a 90-degree rotation), symmetry and definiteness of K, and
+// mass balance per direction.
+#include "core/error.hpp"
+#include "pfv/permeability.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+using namespace p2f;
+using namespace p2f::pfv;
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+/// n^3 unit cells (edge 1) of an array, every sphere of radius r, the basis shifted by `shift`.
+particles::Packing array(const std::vector<Vec3>& basis, int n, double r, bool periodic, double shift) {
+  particles::Packing p;
+  p.box = Box{Vec3::Zero(), Vec3::Constant(n)};
+  p.periodic = {periodic, periodic, periodic};
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        for (const Vec3& b : basis) p.spheres.add(Vec3(i, j, k) + b + Vec3::Constant(shift), r);
+  return p;
+}
+
+const std::vector<Vec3> sc{Vec3::Zero()};
+const std::vector<Vec3> bcc{Vec3::Zero(), Vec3::Constant(0.5)};
+const std::vector<Vec3> fcc{Vec3::Zero(), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)};
+
+PermeabilityReport tensor_of(const particles::Packing& p) {
+  PermeameterParams perm;
+  perm.tensor = true;
+  return measure_permeability(p, FlowParams{}, perm, linalg::SolverParams{});
+}
+
+/// Largest |K_ab| off the diagonal and largest spread of the diagonal, relative to K_xx.
+void check_isotropic(const PermeabilityReport& r, double tolerance) {
+  REQUIRE(r.tensor);
+  const Eigen::Matrix3d& K = r.tensor->K;
+  INFO("K =\n" << K);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (a != b) CHECK(std::abs(K(a, b)) < tolerance * K(0, 0));
+  CHECK(K(1, 1) == Approx(K(0, 0)).epsilon(tolerance));
+  CHECK(K(2, 2) == Approx(K(0, 0)).epsilon(tolerance));
+  CHECK(r.tensor->asymmetry < tolerance);
+}
+
+/// Zick & Homsy's simple cubic table (data/), c -> K_d.
+std::map<double, double> zick_homsy_sc() {
+  std::ifstream in(std::string(P2F_SOURCE_DIR) + "/data/zick_homsy_1982_sc.csv");
+  REQUIRE(in);
+  std::map<double, double> t;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'c') continue;
+    std::istringstream s(line);
+    double c = 0, kd = 0;
+    char comma = 0;
+    s >> c >> comma >> kd;
+    t[c] = kd;
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("periodic: sc, bcc and fcc arrays give an isotropic diagonal tensor to round-off", "[pfv][periodic]") {
+  // Cubic symmetry makes K = K_0 I exactly; what is left is the round-off of the geometry and
+  // the solve (1e-12 relative: ~1e3 eps, the factor's residual times the pores' count).
+  for (const auto& [name, basis, touching] :
+       {std::tuple{"sc", sc, 0.5}, std::tuple{"bcc", bcc, std::sqrt(3.0) / 4}, std::tuple{"fcc", fcc, std::sqrt(2.0) / 4}}) {
+    INFO(name);
+    const PermeabilityReport r = tensor_of(array(basis, 7, 0.95 * touching, true, 0.25));
+    CHECK(r.periodic);
+    CHECK(r.tensor->full);
+    check_isotropic(r, 1e-12);
+    REQUIRE(r.axes.size() == 3);
+    for (const auto& a : r.axes) {
+      CHECK(a.mass_balance < 1e-12);
+      CHECK(a.K == Approx(r.tensor->K(a.axis, a.axis)).epsilon(1e-15));
+    }
+  }
+}
+
+TEST_CASE("periodic: an array's K does not depend on the cell size or the array's position", "[pfv][periodic]") {
+  // Exact properties of the periodic problem: 6^3 and 8^3 unit cells, and the array shifted
+  // by 0, 0.25 and 0.5 of a cell, are the same infinite array. 1e-12: round-off of sums over
+  // different meshes.
+  const double r = 0.45;
+  const double K = tensor_of(array(sc, 8, r, true, 0.25)).tensor->K(0, 0);
+  CHECK(tensor_of(array(sc, 6, r, true, 0.25)).tensor->K(0, 0) == Approx(K).epsilon(1e-12));
+  CHECK(tensor_of(array(sc, 8, r, true, 0.0)).tensor->K(0, 0) == Approx(K).epsilon(1e-12));
+  CHECK(tensor_of(array(sc, 8, r, true, 0.5)).tensor->K(0, 0) == Approx(K).epsilon(1e-12));
+}
+
+TEST_CASE("periodic: the touching simple cubic array against Zick & Homsy, and the walled wall layer extrapolated away",
+          "[pfv][periodic][slow]") {
+  // Truth: Zick & Homsy's exact Stokes drag, K / a^2 = 2 / (9 c K_d) (data/). The pore-throat
+  // model is within a few percent of it on the touching array only (it overestimates loose
+  // arrays, x1.37 at c = 0.45: docs/validation.md); measured 0.980. Tolerance 3 %: the model's
+  // error there, found with the walled permeameter extrapolated in 1/cells (0.977).
+  const auto table = zick_homsy_sc();
+  for (const auto& [c, kd] : table) {
+    if (c < 0.2) continue;  // the dilute arrays are outside the model's range
+    const double r = std::cbrt(3 * c / (4 * pi));
+    const double exact = 2 / (9 * c * kd) * r * r;
+    const double periodic = tensor_of(array(sc, 8, r, true, 0.25)).tensor->K(0, 0);
+    // Consistency with the walled model: slip walls on mirror planes, 6^3 and 8^3 cells,
+    // extrapolated linearly in 1/cells to an infinite sample. Measured 1.0018 at every c: the
+    // periodic cell is the walled permeameter without its wall layer (0.5 %: the extrapolation's
+    // own error, its two sizes 7 % apart).
+    PermeameterParams walled_perm;
+    walled_perm.axes = {0};
+    const double k6 = measure_permeability(array(sc, 6, r, false, 0.5), FlowParams{}, walled_perm, {}).axes[0].K;
+    const double k8 = measure_permeability(array(sc, 8, r, false, 0.5), FlowParams{}, walled_perm, {}).axes[0].K;
+    const double extrapolated = k8 + (k8 - k6) * (1.0 / 8) / (1.0 / 6 - 1.0 / 8);
+    INFO("c = " << c << ": periodic / exact = " << periodic / exact << ", periodic / walled extrapolated = "
+                << periodic / extrapolated);
+    CHECK(periodic == Approx(extrapolated).epsilon(0.005));
+    if (c > 0.5) CHECK(periodic == Approx(exact).epsilon(0.03));
+  }
+}
+
+namespace {
+
+/// A random periodic packing: `n` spheres, radii uniform in [0.8, 1.2], added at random places
+/// that overlap no sphere already there (minimum image), in a cube of solid fraction ~0.35.
+particles::Packing random_periodic(int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double L = std::cbrt(n * 4.0 / 3 * pi / 0.35);
+  particles::Packing p;
+  p.box = Box{Vec3::Zero(), Vec3::Constant(L)};
+  p.periodic = {true, true, true};
+  while (static_cast<int>(p.spheres.n()) < n) {
+    const Vec3 x(u(rng) * L, u(rng) * L, u(rng) * L);
+    const double r = 0.8 + 0.4 * u(rng);
+    bool free = true;
+    for (std::size_t i = 0; i < p.spheres.n() && free; ++i) {
+      Vec3 d = x - p.spheres.position[i];
+      for (int a = 0; a < 3; ++a) d[a] -= L * std::round(d[a] / L);
+      free = d.norm() > r + p.spheres.radius[i];
+    }
+    if (free) p.spheres.add(x, r);
+  }
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("periodic: a random packing's tensor is symmetric, positive definite and rotates with the packing",
+          "[pfv][periodic]") {
+  const particles::Packing p = random_periodic(1000, 7);
+  const PermeabilityReport r = tensor_of(p);
+  const Eigen::Matrix3d K = r.tensor->K;
+  INFO("K =\n" << K);
+  // Symmetric: K_ab = (r_a)^T A^-1 r_b + a symmetric sum, exactly; round-off is left.
+  CHECK(r.tensor->asymmetry < 1e-12);
+  CHECK(r.tensor->eigenvalues.minCoeff() > 0);
+  // Anisotropic in a sample this small, unlike the arrays: the off-diagonal terms are measured.
+  CHECK(std::abs(K(0, 1)) > 1e-4 * K(0, 0));
+  for (const auto& a : r.axes) {
+    INFO("mass balance along " << a.axis << ": " << a.mass_balance);
+    CHECK(a.mass_balance < 1e-12);
+  }
+
+  // 90 degrees about z: (x, y, z) -> (L - y, x, z); K' = R K R^T. The same triangulation, its
+  // geometry recomputed from rotated coordinates: 1e-10 relative to the largest component.
+  particles::Packing q = p;
+  const double L = p.box.size().x();
+  for (auto& x : q.spheres.position) x = Vec3(L - x.y(), x.x(), x.z());
+  Eigen::Matrix3d R;
+  R << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  const Eigen::Matrix3d expected = R * K * R.transpose();
+  const Eigen::Matrix3d rotated = tensor_of(q).tensor->K;
+  INFO("rotated K =\n" << rotated);
+  CHECK((rotated - expected).cwiseAbs().maxCoeff() < 1e-10 * K.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("periodic: the walled box's tensor is the diagonal of three permeameters", "[pfv][periodic]") {
+  const PermeabilityReport r = tensor_of(array(fcc, 3, 0.3, false, 0.25));
+  REQUIRE(r.tensor);
+  CHECK_FALSE(r.tensor->full);
+  REQUIRE(r.axes.size() == 3);
+  for (const auto& a : r.axes) CHECK(r.tensor->K(a.axis, a.axis) == a.K);
+  CHECK(r.tensor->K(0, 1) == 0);
+}
+
+TEST_CASE("periodic: cells CGAL's periodic triangulation cannot take are refused clearly", "[pfv][periodic]") {
+  particles::Packing p = array(sc, 8, 0.45, true, 0.25);
+  p.box.hi.z() = 9;  // not a cube
+  CHECK_THROWS_WITH(tensor_of(p), Catch::Contains("not a cube"));
+  CHECK_THROWS_AS(tensor_of(p), InputError);
+  // Radii at or above 1/8 of the edge (the one unit cell of an array).
+  CHECK_THROWS_WITH(tensor_of(array(sc, 2, 0.45, true, 0.25)), Catch::Contains("not below 1/8 of the cell edge"));
+  // Periodic along some axes only.
+  particles::Packing q = array(sc, 8, 0.45, false, 0.5);
+  q.periodic = {true, true, false};
+  CHECK_THROWS_WITH(tensor_of(q), Catch::Contains("periodic along some axes only"));
+}
