@@ -39,6 +39,10 @@ void Checkpointer::write(const dem::DemEngine& e, const RunState& run) const {
 
 dem::DemEngine& Context::engine() {
   if (resume) return *sample.engine;
+  if (!sample.engine && sample.packing.any_periodic())
+    throw InputError(fmt::format("stages.{}: the packing is periodic; the DEM stages (settle, consolidation, flow) "
+                                 "run in walled boxes only so far (the permeameter stage takes periodic packings)",
+                                 stage.name));
   if (!sample.engine) sample.engine.emplace(sample.packing.spheres, sample.packing.box, settings.material, settings.dem,
                                             stage.walls);
   else sample.engine->wall_params() = stage.walls;
