@@ -27,6 +27,9 @@ void read_section(MapReader& r, particles::LooseCloudParams& p) {
   r.number("porosity", p.porosity, InOpenRange{0.5, 1.0});
   r.vec3("aspect", p.aspect, Positive{});
   r.integer("seed", p.seed);
+  std::vector<double> periodic(p.periodic.begin(), p.periodic.end());
+  r.number_list("periodic", periodic, InRange{0, 2});
+  p.periodic.assign(periodic.begin(), periodic.end());
   r.finish();
   r.check([&] { p.validate(); });
 }

@@ -16,14 +16,14 @@ namespace {
 /// into cells of edge h covering the bounding box of all centres.
 struct GridLevel {
   Real r_max = 0.0;
-  Real h = 0.0;
+  Vec3 h = Vec3::Zero();  ///< Cell edge per axis.
   Vec3 origin = Vec3::Zero();
   std::array<std::int64_t, 3> dims{1, 1, 1};
   std::vector<Index> cell_start;  ///< size n_cells + 1
   std::vector<Index> members;     ///< sphere indices ordered by cell
 
   std::int64_t coordinate(Real x, int axis) const {
-    const Real c = std::floor((x - origin[axis]) / h);
+    const Real c = std::floor((x - origin[axis]) / h[axis]);
     return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::clamp(c, -1.0, 1e15)), 0,
                                     dims[static_cast<std::size_t>(axis)] - 1);
   }
@@ -46,8 +46,11 @@ std::vector<Real> level_upper_radii(std::span<const Real> radius) {
   return upper;
 }
 
+/// The levels over the centres' bounding box, or along a periodic axis (period > 0) over the
+/// cell [cell_lo, cell_lo + period) with a whole number of cells per period.
 std::vector<GridLevel> build_levels(std::span<const Vec3> position, std::span<const Real> radius,
-                                    Real margin) {
+                                    Real margin, const Vec3& cell_lo = Vec3::Zero(),
+                                    const Vec3& period = Vec3::Zero()) {
   const std::vector<Real> upper = level_upper_radii(radius);
   Vec3 lo = Vec3::Constant(std::numeric_limits<Real>::max());
   Vec3 hi = Vec3::Constant(std::numeric_limits<Real>::lowest());
@@ -55,6 +58,11 @@ std::vector<GridLevel> build_levels(std::span<const Vec3> position, std::span<co
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
+  for (int a = 0; a < 3; ++a)
+    if (period[a] > 0.0) {
+      lo[a] = cell_lo[a];
+      hi[a] = cell_lo[a] + period[a];
+    }
   std::vector<GridLevel> levels(upper.size());
   std::vector<int> level_of(radius.size());
   for (std::size_t i = 0; i < radius.size(); ++i) {
@@ -66,17 +74,24 @@ std::vector<GridLevel> build_levels(std::span<const Vec3> position, std::span<co
     GridLevel& g = levels[l];
     const std::int64_t max_cells = 8 * level_count[l] + 64;
     g.r_max = upper[l];
-    g.h = 2.0 * (g.r_max + margin);
+    Real h = 2.0 * (g.r_max + margin);
     // More cells than a few per sphere (spheres spread over a huge region, e.g. after a
     // blow-up): coarser cells keep the memory and the time bounded.
     for (;;) {
       std::int64_t total = 1;
       for (int a = 0; a < 3; ++a) {
-        g.dims[static_cast<std::size_t>(a)] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / g.h)) + 1);
-        total *= g.dims[static_cast<std::size_t>(a)];
+        auto& d = g.dims[static_cast<std::size_t>(a)];
+        if (period[a] > 0.0) {  // cells of at least h tiling the period
+          d = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(period[a] / h)));
+          g.h[a] = period[a] / static_cast<Real>(d);
+        } else {
+          d = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / h)) + 1);
+          g.h[a] = h;
+        }
+        total *= d;
       }
       if (total <= max_cells) break;
-      g.h *= 2.0;
+      h *= 2.0;
     }
     g.origin = lo;
     g.cell_start.assign(static_cast<std::size_t>(g.dims[0] * g.dims[1] * g.dims[2]) + 1, 0);
@@ -131,7 +146,98 @@ void partners_of(Index i, std::span<const Vec3> position, std::span<const Real> 
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(begin), out.end());
 }
 
+/// Cells along one axis within [x - reach, x + reach]: wrapped around a periodic axis (each
+/// cell once), clamped to the grid along a walled one.
+void axis_cells(const GridLevel& g, int a, Real x, Real reach, bool periodic, std::vector<std::int64_t>& out) {
+  out.clear();
+  const std::int64_t d = g.dims[static_cast<std::size_t>(a)];
+  if (!periodic) {
+    for (std::int64_t c = g.coordinate(x - reach, a), c1 = g.coordinate(x + reach, a); c <= c1; ++c) out.push_back(c);
+    return;
+  }
+  const auto c0 = static_cast<std::int64_t>(std::floor((x - reach - g.origin[a]) / g.h[a]));
+  const auto c1 = static_cast<std::int64_t>(std::floor((x + reach - g.origin[a]) / g.h[a]));
+  if (c1 - c0 + 1 >= d) {
+    for (std::int64_t c = 0; c < d; ++c) out.push_back(c);
+    return;
+  }
+  for (std::int64_t c = c0; c <= c1; ++c) out.push_back(((c % d) + d) % d);
+}
+
+/// Partners j > i of sphere i in a periodic cell (nearest images), in increasing j.
+void partners_of_periodic(Index i, std::span<const Vec3> position, std::span<const Real> radius, Real margin,
+                          const Vec3& period, const std::vector<GridLevel>& levels, std::vector<Index>& out) {
+  const std::size_t begin = out.size();
+  const Vec3& xi = position[static_cast<std::size_t>(i)];
+  const Real ri = radius[static_cast<std::size_t>(i)];
+  std::array<std::vector<std::int64_t>, 3> cells;
+  for (const GridLevel& g : levels) {
+    const Real reach = ri + g.r_max + 2.0 * margin;
+    for (int a = 0; a < 3; ++a) axis_cells(g, a, xi[a], reach, period[a] > 0.0, cells[static_cast<std::size_t>(a)]);
+    for (std::int64_t cz : cells[2])
+      for (std::int64_t cy : cells[1])
+        for (std::int64_t cx : cells[0]) {
+          const auto cell = static_cast<std::size_t>(g.cell(cx, cy, cz));
+          for (Index m = g.cell_start[cell]; m < g.cell_start[cell + 1]; ++m) {
+            const Index j = g.members[static_cast<std::size_t>(m)];
+            if (j <= i) continue;
+            Vec3 d = position[static_cast<std::size_t>(j)] - xi;
+            for (int a = 0; a < 3; ++a)
+              if (period[a] > 0.0) d[a] -= period[a] * std::nearbyint(d[a] / period[a]);
+            const Real cut = ri + radius[static_cast<std::size_t>(j)] + 2.0 * margin;
+            if (d.squaredNorm() < cut * cut) out.push_back(j);
+          }
+        }
+  }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(begin), out.end());
+}
+
 }  // namespace
+
+CandidatePairs find_candidate_pairs_periodic(std::span<const Vec3> position, std::span<const Real> radius,
+                                             Real margin, const Vec3& cell_lo, const Vec3& period, int threads,
+                                             BroadPhaseStats* stats) {
+  if (position.size() != radius.size())
+    throw RunError(fmt::format("broad phase: {} positions but {} radii", position.size(), radius.size()));
+  CandidatePairs pairs;
+  if (position.empty()) return pairs;
+  const Real r_max = *std::max_element(radius.begin(), radius.end());
+  for (int a = 0; a < 3; ++a)
+    if (period[a] > 0.0 && period[a] < 2.0 * (2.0 * r_max + 2.0 * margin))
+      throw RunError(fmt::format("dem: the periodic cell's edge along {} ({:g} m) is below twice the largest contact "
+                                 "reach ({:g} m): a pair could touch through two images; use a larger cell (more "
+                                 "spheres)",
+                                 "xyz"[a], period[a], 2.0 * r_max + 2.0 * margin));
+  const std::vector<GridLevel> levels = build_levels(position, radius, margin, cell_lo, period);
+  const Index n = static_cast<Index>(position.size());
+  const int n_threads = threads > 0 ? threads : omp_get_max_threads();
+  std::vector<std::vector<Index>> block_first(static_cast<std::size_t>(n_threads));
+  std::vector<std::vector<Index>> block_second(static_cast<std::size_t>(n_threads));
+#pragma omp parallel num_threads(n_threads)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    const Index i0 = static_cast<Index>(static_cast<std::int64_t>(n) * t / nt);
+    const Index i1 = static_cast<Index>(static_cast<std::int64_t>(n) * (t + 1) / nt);
+    std::vector<Index>& f = block_first[static_cast<std::size_t>(t)];
+    std::vector<Index>& s = block_second[static_cast<std::size_t>(t)];
+    for (Index i = i0; i < i1; ++i) {
+      partners_of_periodic(i, position, radius, margin, period, levels, s);
+      f.resize(s.size(), i);
+    }
+  }
+  for (std::size_t t = 0; t < block_first.size(); ++t) {
+    pairs.first.insert(pairs.first.end(), block_first[t].begin(), block_first[t].end());
+    pairs.second.insert(pairs.second.end(), block_second[t].begin(), block_second[t].end());
+  }
+  if (stats) {
+    stats->n_levels = static_cast<int>(levels.size());
+    stats->n_cells = 0;
+    for (const GridLevel& g : levels) stats->n_cells += g.cell_start.size() - 1;
+    stats->n_candidates = pairs.size();
+  }
+  return pairs;
+}
 
 CandidatePairs find_candidate_pairs(std::span<const Vec3> position, std::span<const Real> radius,
                                     Real margin, int threads, BroadPhaseStats* stats) {
@@ -181,12 +287,15 @@ CandidatePairs find_candidate_pairs(std::span<const Vec3> position, std::span<co
 }
 
 CandidatePairs find_candidate_pairs_brute_force(std::span<const Vec3> position,
-                                                std::span<const Real> radius, Real margin) {
+                                                std::span<const Real> radius, Real margin, const Vec3& period) {
   CandidatePairs pairs;
   for (std::size_t i = 0; i < position.size(); ++i) {
     for (std::size_t j = i + 1; j < position.size(); ++j) {
       const Real cut = radius[i] + radius[j] + 2.0 * margin;
-      if ((position[j] - position[i]).squaredNorm() < cut * cut) {
+      Vec3 d = position[j] - position[i];
+      for (int a = 0; a < 3; ++a)
+        if (period[a] > 0.0) d[a] -= period[a] * std::nearbyint(d[a] / period[a]);
+      if (d.squaredNorm() < cut * cut) {
         pairs.first.push_back(static_cast<Index>(i));
         pairs.second.push_back(static_cast<Index>(j));
       }

@@ -49,8 +49,16 @@ void describe(Self& s, V& v) {
 CandidatePairs find_candidate_pairs(std::span<const Vec3> position, std::span<const Real> radius,
                                     Real margin, int threads, BroadPhaseStats* stats = nullptr);
 
-/// The reference O(N^2) search, for tests.
+/// The same in a periodic cell: along each axis with period[a] > 0 the centres lie in
+/// [cell_lo, cell_lo + period) and distances are taken to the nearest image. RunError when a
+/// period is below twice the largest reach 2 (r_max + margin) (a pair could meet twice).
+CandidatePairs find_candidate_pairs_periodic(std::span<const Vec3> position, std::span<const Real> radius,
+                                             Real margin, const Vec3& cell_lo, const Vec3& period, int threads,
+                                             BroadPhaseStats* stats = nullptr);
+
+/// The reference O(N^2) search, for tests (nearest images along the axes with period > 0).
 CandidatePairs find_candidate_pairs_brute_force(std::span<const Vec3> position,
-                                                std::span<const Real> radius, Real margin);
+                                                std::span<const Real> radius, Real margin,
+                                                const Vec3& period = Vec3::Zero());
 
 }  // namespace p2f::dem

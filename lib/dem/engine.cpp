@@ -46,7 +46,7 @@ int thread_count(int threads, std::size_t n) {
 }  // namespace
 
 DemEngine::DemEngine(particles::ParticleSet spheres, const Box& box, const particles::Material& material,
-                     const DemParams& params, const WallParams& walls)
+                     const DemParams& params, const WallParams& walls, const std::array<bool, 3>& periodic)
 {
   state_.spheres = std::move(spheres);
   state_.material = material;
@@ -68,6 +68,7 @@ DemEngine::DemEngine(particles::ParticleSet spheres, const Box& box, const parti
   }
   threads_ = thread_count(state_.params.threads, state_.spheres.n());
   state_.walls.box = box;
+  set_up_cell(periodic);
   state_.spheres.set_density(state_.material.density);
   sort_spatially();
   rebuild();
@@ -107,6 +108,44 @@ EngineState DemEngine::snapshot() const {
   return state_;
 }
 
+void DemEngine::set_up_cell(const std::array<bool, 3>& periodic) {
+  PeriodicCell& cell = state_.cell;
+  const std::size_t n = state_.spheres.n();
+  cell.image_x.assign(n, 0);
+  cell.image_y.assign(n, 0);
+  cell.image_z.assign(n, 0);
+  for (int a = 0; a < 3; ++a) {
+    if (!periodic[static_cast<std::size_t>(a)]) continue;
+    cell.period[a] = state_.walls.box.size()[a];
+    if (state_.params.gravity[a] != 0.0)
+      throw InputError(fmt::format("dem.gravity = ({}, {}, {}) has a component along the periodic axis {}: an "
+                                   "infinite sample would fall forever",
+                                   state_.params.gravity.x(), state_.params.gravity.y(), state_.params.gravity.z(),
+                                   "xyz"[a]));
+    for (int w : {2 * a, 2 * a + 1})
+      if (state_.wall_params.faces[static_cast<std::size_t>(w)].mode != WallMode::fixed)
+        throw InputError(fmt::format("walls.{}.mode: the {} axis is periodic, it has no wall to move", wall_name(w),
+                                     "xyz"[a]));
+  }
+}
+
+void DemEngine::wrap_into_cell() {
+  PeriodicCell& cell = state_.cell;
+  if (!cell.any()) return;
+  const Vec3& lo = state_.walls.box.lo;
+  std::array<std::vector<std::int32_t>*, 3> image{&cell.image_x, &cell.image_y, &cell.image_z};
+  for (std::size_t i = 0; i < state_.spheres.n(); ++i) {
+    Vec3& x = state_.spheres.position[i];
+    for (int a = 0; a < 3; ++a) {
+      if (!cell.periodic(a)) continue;
+      const Real k = std::floor((x[a] - lo[a]) / cell.period[a]);
+      if (k == 0.0) continue;
+      x[a] -= k * cell.period[a];
+      (*image[static_cast<std::size_t>(a)])[i] += static_cast<std::int32_t>(k);
+    }
+  }
+}
+
 void DemEngine::sort_spatially() {
   // Cells of one mean diameter, visited x fastest: neighbours in space become neighbours in
   // memory (the contact passes then read nearby cache lines).
@@ -132,13 +171,19 @@ void DemEngine::sort_spatially() {
 void DemEngine::rebuild() {
   state_.verlet.min_radius = *std::min_element(state_.spheres.radius.begin(), state_.spheres.radius.end());
   state_.verlet.margin = state_.params.verlet_margin * state_.verlet.min_radius;
+  wrap_into_cell();
   const CandidatePairs candidates =
-      find_candidate_pairs(state_.spheres.position, state_.spheres.radius, state_.verlet.margin, threads_, &state_.broad_phase);
+      state_.cell.any()
+          ? find_candidate_pairs_periodic(state_.spheres.position, state_.spheres.radius, state_.verlet.margin,
+                                          state_.walls.box.lo, state_.cell.period, threads_, &state_.broad_phase)
+          : find_candidate_pairs(state_.spheres.position, state_.spheres.radius, state_.verlet.margin, threads_,
+                                 &state_.broad_phase);
   state_.pairs.reset(candidates, state_.spheres.n());
   std::vector<Index> wp;
   std::vector<int> ww;
   for (std::size_t i = 0; i < state_.spheres.n(); ++i) {
     for (int w = 0; w < n_walls; ++w) {
+      if (state_.cell.periodic(wall_axis(w))) continue;
       const Real gap = wall_sign(w) * (wall_coordinate(w, state_.walls.box) - state_.spheres.position[i][wall_axis(w)]);
       if (gap < state_.spheres.radius[i] + state_.verlet.margin) {
         wp.push_back(static_cast<Index>(i));
@@ -514,7 +559,8 @@ void DemEngine::scale_radii(Real factor) {
 detail::ForceInput DemEngine::force_input() const {
   return {state_.spheres.position, state_.spheres.velocity, state_.spheres.angular_velocity, state_.spheres.radius,
           state_.material.young_modulus, state_.material.stiffness_ratio, std::tan(state_.material.friction_angle),
-          std::tan(state_.wall_params.friction_angle), state_.stepping.time_step, &state_.walls.box, &state_.walls.velocity, threads_};
+          std::tan(state_.wall_params.friction_angle), state_.stepping.time_step, &state_.walls.box, &state_.walls.velocity, threads_,
+          state_.cell.period};
 }
 
 }  // namespace p2f::dem

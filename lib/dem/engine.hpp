@@ -60,8 +60,10 @@ class DemEngine {
   /// Takes the spheres (reordered along a space-filling order for memory locality; ids are
   /// kept) inside `box`. Mass and inertia are set from the material's density. Throws
   /// InputError for invalid parameters or a sphere centre outside the box.
+  /// `periodic`: the axes along which the box is a periodic cell (periodic_cell.hpp); their
+  /// walls must be fixed, and gravity must have no component along them.
   DemEngine(particles::ParticleSet spheres, const Box& box, const particles::Material& material,
-            const DemParams& params, const WallParams& walls = {});
+            const DemParams& params, const WallParams& walls = {}, const std::array<bool, 3>& periodic = {});
 
   /// Rebuilds the engine that `snapshot` was taken of, exactly: no re-sorting, no neighbour
   /// search, no initial force pass, so that stepping it gives bit for bit what stepping the
@@ -96,6 +98,8 @@ class DemEngine {
   }
 
   const WallState& walls() const { return state_.walls; }
+  /// The periodic axes and the spheres' image counters.
+  const PeriodicCell& cell() const { return state_.cell; }
   /// Wall controls; may be changed between steps (e.g. switch a wall to stress control).
   WallParams& wall_params() {
     require_no_forces_ahead("wall_params");
@@ -148,6 +152,10 @@ class DemEngine {
   detail::ForceInput force_input() const;
   /// RunError naming `what` when compute_contact_forces() ran and step() has not yet.
   void require_no_forces_ahead(std::string_view what) const;
+  /// The cell's periodic axes from `periodic` (checks gravity and the walls of those axes).
+  void set_up_cell(const std::array<bool, 3>& periodic);
+  /// Puts every sphere back in the periodic cell, counting the edges it moved by.
+  void wrap_into_cell();
   void sort_spatially();
   void rebuild();
   void update_time_step();

@@ -12,6 +12,7 @@
 /// the contact slots' particle indices stay valid.
 
 #include "core/state_fields.hpp"
+#include "dem/periodic_cell.hpp"
 #include "core/types.hpp"
 #include "dem/broad_phase.hpp"
 #include "dem/contacts.hpp"
@@ -76,6 +77,7 @@ struct EngineState {
   VerletState verlet;
   EnergyAccount energy;
   StepState stepping;
+  PeriodicCell cell;            ///< Periodic axes and image counters.
 
   /// The counts the fields' extents refer to (spheres, slots).
   state::Extents extents() const { return {spheres.n(), pairs.size(), wall_contacts.size()}; }
@@ -138,6 +140,7 @@ void describe(Self& s, V& v) {
   v.group("verlet", s.verlet);
   v.group("energy", s.energy);
   v.group("stepping", s.stepping);
+  v.group("cell", s.cell);
 }
 
 /// Name and index of the first field in which `a` and `b` differ bit for bit (e.g.

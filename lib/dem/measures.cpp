@@ -29,7 +29,7 @@ DemMeasures measure(const DemEngine& engine) {
     ++contacts_of[j];
     contact_force_sum += c.force[s].norm();
     // Branch vector l = x_j - x_i with the force on j: compressive positive.
-    fabric += c.force[s] * (sp.position[j] - sp.position[i]).transpose();
+    fabric += c.force[s] * engine.cell().minimum_image(sp.position[j] - sp.position[i]).transpose();
     const Real ratio = c.overlap[s] / std::min(sp.radius[i], sp.radius[j]);
     m.max_overlap_ratio = std::max(m.max_overlap_ratio, ratio);
   }
@@ -47,10 +47,19 @@ DemMeasures measure(const DemEngine& engine) {
   }
   const std::size_t n_touching = m.n_contacts + m.n_wall_contacts;
   Real resultant_sum = 0.0, solid = 0.0;
+  // Along a periodic axis a sphere crossing a face counts whole (its outside part comes back
+  // through the opposite face): the box is widened by the largest radius there.
+  Box solid_box = m.box;
+  const Real r_max = *std::max_element(sp.radius.begin(), sp.radius.end());
+  for (int a = 0; a < 3; ++a)
+    if (engine.cell().periodic(a)) {
+      solid_box.lo[a] -= 2.0 * r_max;  // 2: a sphere may sit up to the Verlet margin outside
+      solid_box.hi[a] += 2.0 * r_max;
+    }
   std::size_t n_mechanical = 0, mechanical_contacts = 0;
   for (std::size_t i = 0; i < n; ++i) {
     resultant_sum += sp.force[i].norm();
-    solid += geometry::sphere_volume_in_box(sp.position[i], sp.radius[i], m.box);
+    solid += geometry::sphere_volume_in_box(sp.position[i], sp.radius[i], solid_box);
     if (contacts_of[i] >= 2) {
       ++n_mechanical;
       mechanical_contacts += static_cast<std::size_t>(contacts_of[i]);

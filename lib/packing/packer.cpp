@@ -30,6 +30,27 @@ Real mean_wall_stress(const dem::WallState& w) {
   return s / n_walls;
 }
 
+/// The mean stress that growth is driven by: the walls' in a walled box; with a periodic axis,
+/// the Love-Weber mean stress (1/3V) sum_c f_c . l_c of every contact (a periodic axis has no
+/// wall to measure).
+Real growth_stress(const dem::DemEngine& e) {
+  if (!e.cell().any()) return mean_wall_stress(e.walls());
+  const auto& sp = e.particles();
+  const auto& c = e.contacts();
+  Real sum = 0.0;
+  for (std::size_t s = 0; s < c.size(); ++s) {
+    if (c.overlap[s] <= 0.0) continue;
+    const auto i = static_cast<std::size_t>(c.first[s]), j = static_cast<std::size_t>(c.second[s]);
+    sum += c.force[s].dot(e.cell().minimum_image(sp.position[j] - sp.position[i]));
+  }
+  const auto& wc = e.wall_contacts();
+  for (std::size_t s = 0; s < wc.size(); ++s)
+    if (wc.overlap[s] > 0.0)
+      sum += -wall_sign(wc.wall[s]) * wc.force[s][wall_axis(wc.wall[s])] *
+             (sp.radius[static_cast<std::size_t>(wc.particle[s])] - 0.5 * wc.overlap[s]);
+  return sum / (3.0 * e.walls().box.volume());
+}
+
 void record(PackHistory& h, const dem::DemMeasures& m, Stage stage, Real friction, Real growth_factor) {
   h["step"].push_back(static_cast<double>(m.step));
   h["time"].push_back(m.time);
@@ -73,6 +94,7 @@ constexpr int max_friction_halvings = 8;
 particles::Packing rescaled(const dem::DemEngine& e, const particles::Packing& cloud, Real growth_factor) {
   particles::Packing p;
   p.psd = cloud.psd;
+  p.periodic = cloud.periodic;
   const Real s = 1.0 / growth_factor;
   const Box& box = e.walls().box;
   p.box = Box{box.lo, box.lo + s * box.size()};
@@ -116,7 +138,7 @@ class Packer {
   Packer(const particles::Packing& cloud, const particles::Material& material, const dem::DemParams& dem_params,
          const PackParams& params, Progress* progress)
       : cloud_(cloud), material_(material), params_(params), progress_(progress),
-        e_(cloud.spheres, cloud.box, material, dem_params), goal_(params.target_stress),
+        e_(cloud.spheres, cloud.box, material, dem_params, {}, cloud.periodic), goal_(params.target_stress),
         fast_rate_(2.0 * goal_ / material.young_modulus), mu_(std::tan(material.friction_angle)) {
     start_porosity_ = dem::measure(e_).porosity;
     m_ = dem::measure(e_);
@@ -174,7 +196,7 @@ class Packer {
       if (saved_.size() > 2) saved_.pop_front();
     }
     if (e_.step_count() % params_.growth_interval != 0) return;
-    const Real sigma = mean_wall_stress(e_.walls());
+    const Real sigma = growth_stress(e_);
     // m_max - 1 per application, as docs/model.md section 2 states it (2e4 / E early at
     // 10 kPa): a faster law lets coarse spheres grow into fines faster than the fines can move
     // away.

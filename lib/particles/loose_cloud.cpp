@@ -89,6 +89,7 @@ Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params, P
   Packing packing;
   packing.box.lo = Vec3::Zero();
   packing.box.hi = params.aspect * scale;
+  for (int a : params.periodic) packing.periodic[static_cast<std::size_t>(a)] = true;
   packing.psd.kind = to_string(psd.kind);
   packing.psd.fine_mass_ratio = psd.kind == PsdKind::bidisperse ? psd.fine_mass_ratio : -1.0;
   packing.psd.diameters = psd.sieve_diameters;

@@ -8,6 +8,7 @@
 #include "core/progress.hpp"
 
 #include <cstdint>
+#include <vector>
 
 namespace p2f::particles {
 
@@ -21,6 +22,9 @@ struct LooseCloudParams {
   Vec3 aspect = Vec3(1.0, 1.0, 1.0);
   /// Seed of the random generator [-].
   std::uint64_t seed = 1;
+  /// Periodic axes of the box (0, 1, 2): a periodic cell along them (no walls), for the packer
+  /// and the packing it writes.
+  std::vector<int> periodic;
 
   void validate() const;
 };
@@ -30,7 +34,7 @@ struct LooseCloudParams {
 /// (random sequential addition, largest first, with a uniform grid sized by the smallest sphere
 /// and multi-cell stamping of the large ones). Throws RunError if a sphere cannot be placed after
 /// many attempts (porosity too low for random placement). `progress`, when given, is told the
-/// number of spheres placed.
+/// number of spheres placed. The packing's periodic axes are `params.periodic`.
 Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params, Progress* progress = nullptr);
 
 }  // namespace p2f::particles

@@ -124,6 +124,9 @@ void PsdParams::validate() const {
 
 void LooseCloudParams::validate() const {
   if (n < 1) throw input_error({}, "cloud.n", fmt::format("{}", n), "must be >= 1");
+  for (std::size_t k = 0; k < periodic.size(); ++k)
+    if (periodic[k] < 0 || periodic[k] > 2)
+      throw input_error({}, fmt::format("cloud.periodic[{}]", k), fmt::format("{}", periodic[k]), "must be 0, 1 or 2");
   if (!(porosity > 0.5 && porosity < 1.0)) {
     throw input_error({}, "cloud.porosity", fmt::format("{}", porosity), "must be in (0.5, 1)");
   }

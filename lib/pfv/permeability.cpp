@@ -89,6 +89,33 @@ AxisPermeability permeability_from_flow(FlowSolution flow, int axis, const Box& 
 
 namespace {
 
+/// A periodic packing whose largest sphere is not below 1/8 of the cell edge (the limit of
+/// CGAL's periodic triangulation) as k^3 copies of itself in a cell k times larger: the same
+/// infinite medium, so the same K (k the smallest that passes). Empty when not needed.
+particles::Packing periodic_supercell(const particles::Packing& p) {
+  if (!p.all_periodic() || p.spheres.empty()) return {};
+  const auto& r = p.spheres.radius;
+  const Real r_max = *std::max_element(r.begin(), r.end());
+  const Real edge = p.box.size().minCoeff();
+  int k = 1;
+  while (!(r_max < k * edge / 8)) ++k;
+  if (k == 1) return {};
+  if (k > 8) return {};  // a sphere as large as the cell: left to the triangulation's error
+  spdlog::info("perm: the largest radius {:.4g} m is not below 1/8 of the periodic cell's edge {:.4g} m (CGAL's "
+               "periodic triangulation): meshing {}^3 copies of the cell, the same periodic medium",
+               r_max, edge, k);
+  particles::Packing s;
+  s.periodic = p.periodic;
+  s.box = Box{p.box.lo, p.box.lo + k * p.box.size()};
+  const Vec3 size = p.box.size();
+  for (int x = 0; x < k; ++x)
+    for (int y = 0; y < k; ++y)
+      for (int z = 0; z < k; ++z)
+        for (std::size_t i = 0; i < p.spheres.n(); ++i)
+          s.spheres.add(p.spheres.position[i] + Vec3(x, y, z).cwiseProduct(size), p.spheres.radius[i]);
+  return s;
+}
+
 /// The periodic problem: the tensor, and the axes asked for as permeameter-like rows.
 void measure_periodic(PermeabilityReport& r, const FlowParams& flow, const PermeameterParams& permeameter,
                       const linalg::SolverParams& solver) {
@@ -130,11 +157,12 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
   r.box = packing.box;
   r.box_inferred = packing.box_inferred;
   Stopwatch clock;
-  r.mesh = triangulation::triangulate(packing);
+  const particles::Packing supercell = periodic_supercell(packing);
+  r.mesh = triangulation::triangulate(supercell.spheres.n() > 0 ? supercell : packing);
   r.times.add("triangulate", clock.seconds());
   if (progress) progress->update(1);
   clock.restart();
-  r.geometry = compute_pore_geometry(r.mesh, packing.spheres, flow);
+  r.geometry = compute_pore_geometry(r.mesh, supercell.spheres.n() > 0 ? supercell.spheres : packing.spheres, flow);
   r.measures = measure_packing(packing);
   r.estimates = empirical_estimates(r.measures);
   r.times.add("geometry", clock.seconds());

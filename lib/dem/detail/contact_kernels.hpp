@@ -30,7 +30,20 @@ struct ForceInput {
   const Box* walls = nullptr;
   const std::array<Real, n_walls>* wall_velocity = nullptr;  ///< Outward [m/s].
   int threads = 1;
+  Vec3 period = Vec3::Zero();  ///< Periodic cell edge per axis, 0 along walled axes [m].
+
+  bool periodic() const { return period.x() > 0.0 || period.y() > 0.0 || period.z() > 0.0; }
 };
+
+/// x_j - x_i, the nearest periodic image along the periodic axes when `Periodic`.
+template <bool Periodic>
+inline Vec3 separation(const ForceInput& in, std::size_t i, std::size_t j) {
+  Vec3 d = in.position[j] - in.position[i];
+  if constexpr (Periodic)
+    for (int a = 0; a < 3; ++a)
+      if (in.period[a] > 0.0) d[a] -= in.period[a] * std::nearbyint(d[a] / in.period[a]);
+  return d;
+}
 
 /// Rotates a stored tangential force with the contact frame: the normal turned from n_old to
 /// n (rotation n_old x n) and the pair spins about n at w_n; then it is put back in the tangent
@@ -51,15 +64,15 @@ inline Vec3 update_shear(Vec3 shear, const Vec3& tangential_velocity, Real kt, R
   return shear;
 }
 
-template <class Law>
-void sphere_sphere_forces(const ForceInput& in, PairContacts& c) {
+template <class Law, bool Periodic>
+void sphere_sphere_loop(const ForceInput& in, PairContacts& c) {
   const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(c.size());
 #pragma omp parallel for schedule(static) num_threads(in.threads)
   for (std::ptrdiff_t k = 0; k < m; ++k) {
     const std::size_t s = static_cast<std::size_t>(k);
     const std::size_t i = static_cast<std::size_t>(c.first[s]);
     const std::size_t j = static_cast<std::size_t>(c.second[s]);
-    const Vec3 dx = in.position[j] - in.position[i];
+    const Vec3 dx = separation<Periodic>(in, i, j);
     const Real ri = in.radius[i], rj = in.radius[j];
     const Real d2 = dx.squaredNorm();
     if (d2 >= (ri + rj) * (ri + rj)) {
@@ -97,6 +110,13 @@ void sphere_sphere_forces(const ForceInput& in, PairContacts& c) {
     c.force[s] = fn * n + shear;
     c.moment[s] = n.cross(shear);
   }
+}
+
+/// The walled loop has no minimum-image arithmetic (it is the hot loop of every walled step).
+template <class Law>
+void sphere_sphere_forces(const ForceInput& in, PairContacts& c) {
+  if (in.periodic()) sphere_sphere_loop<Law, true>(in, c);
+  else sphere_sphere_loop<Law, false>(in, c);
 }
 
 template <class Law>
@@ -183,7 +203,7 @@ Real geometric_normal_energy(const ForceInput& in, const PairContacts& c, const 
     const std::size_t i = static_cast<std::size_t>(c.first[s]);
     const std::size_t j = static_cast<std::size_t>(c.second[s]);
     const Real ri = in.radius[i], rj = in.radius[j];
-    const Real d = ri + rj - (in.position[j] - in.position[i]).norm();
+    const Real d = ri + rj - separation<true>(in, i, j).norm();
     if (d > 0.0) e += Law::normal_energy(Law::normal_stiffness(ri, rj, in.young, d), d);
   }
   return e + geometric_wall_energy<Law>(in, wc);

@@ -1,0 +1,55 @@
+#pragma once
+/// \file The periodic cell of a DEM sample (docs/model.md section 1.4): along a periodic axis
+/// the box is one period of an infinite sample. There is no wall on that axis; a pair of spheres
+/// interacts through the nearest images of each other (minimum image: the cell's edge is at
+/// least twice the largest contact reach, checked at every neighbour search); a sphere that
+/// leaves through one face is put back through the other at the next neighbour search and its
+/// image counter along that axis changes by one, so unwrapped positions (displacements,
+/// diffusion) are position + image x edge.
+///
+/// The cell is orthogonal and of fixed size so far (no imposed velocity gradient or stress
+/// servo on the cell).
+
+#include "core/state_fields.hpp"
+#include "core/types.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace p2f::dem {
+
+/// The periodic axes and the image counters.
+struct PeriodicCell {
+  /// Cell edge along each periodic axis, 0 along a walled one [m].
+  Vec3 period = Vec3::Zero();
+  /// Per sphere: the number of cell edges it was moved by along x, y, z when put back in the
+  /// cell (unwrapped = position + image x period).
+  std::vector<std::int32_t> image_x, image_y, image_z;
+
+  bool periodic(int axis) const { return period[axis] > 0.0; }
+  bool any() const { return period.x() > 0.0 || period.y() > 0.0 || period.z() > 0.0; }
+  /// The shortest periodic image of a separation vector d (unchanged along walled axes).
+  Vec3 minimum_image(Vec3 d) const {
+    for (int a = 0; a < 3; ++a)
+      if (period[a] > 0.0) d[a] -= period[a] * std::nearbyint(d[a] / period[a]);
+    return d;
+  }
+  /// Sphere i's unwrapped centre.
+  Vec3 unwrapped(std::size_t i, const Vec3& position) const {
+    if (image_x.empty()) return position;
+    return position + Vec3(image_x[i], image_y[i], image_z[i]).cwiseProduct(period);
+  }
+};
+
+template <class Self, class V>
+  requires state::Of<Self, PeriodicCell>
+void describe(Self& c, V& v) {
+  v.field("period", c.period, "m");
+  v.field("image_x", c.image_x, "1", state::Per::sphere);
+  v.field("image_y", c.image_y, "1", state::Per::sphere);
+  v.field("image_z", c.image_z, "1", state::Per::sphere);
+}
+
+}  // namespace p2f::dem
