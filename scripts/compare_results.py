@@ -4,7 +4,9 @@
 Text packings (.txt) and time series (.csv) byte for byte; HDF5 files dataset by dataset, bit
 for bit, with their attributes (the provenance a build stamps aside: commit, dates, host,
 build strings, wall-clock times); `perm --json` (.json) number by number, exactly, except
-times, memory and build descriptions. Checkpoints are compared through what a restart from them
+times, memory and build descriptions. What the new build adds (a dataset, a JSON member, a
+setting in the resolved configuration that the old one did not have) is listed as ADDED, not as
+a difference: a new feature's outputs, the old results unchanged. Checkpoints are compared through what a restart from them
 writes, not as files (their layout may change with the code). Prints every difference, exit 1
 when there is one."""
 import json
@@ -32,8 +34,11 @@ def compare_json(a, b, path, out):
         for k in sorted(set(a) | set(b)):
             if volatile(k) or k in JSON_VOLATILE:
                 continue
-            if k not in a or k not in b:
-                out.append(f"{path}.{k}: only in {'new' if k not in a else 'old'}")
+            if k not in a:
+                ADDED.append(f"{path}.{k}")
+                continue
+            if k not in b:
+                out.append(f"{path}.{k}: only in old")
                 continue
             compare_json(a[k], b[k], f"{path}.{k}", out)
     elif isinstance(a, list) and isinstance(b, list):
@@ -59,13 +64,31 @@ def same_value(x, y):
     return bool(np.array_equal(x, y))
 
 
+ADDED = []
+
+
+def settings_added(x, y, where):
+    """True when the new resolved configuration is the old one with lines added (new settings
+    at their defaults); the added lines go to ADDED."""
+    text = lambda v: (v.decode() if isinstance(v, bytes) else str(v)).splitlines()
+    old, new = text(x), text(y)
+    it = iter(new)
+    if not all(any(line == n for n in it) for line in old):  # old is a subsequence of new
+        return False
+    extra = [n.strip() for n in new if n not in old]
+    ADDED.append(f"{where}: {', '.join(extra)}")
+    return True
+
+
 def compare_h5(fa, fb, rel, out):
     with h5py.File(fa, "r") as a, h5py.File(fb, "r") as b:
         names_a, names_b = [], []
         a.visit(names_a.append)
         b.visit(names_b.append)
-        for n in sorted(set(names_a) ^ set(names_b)):
-            out.append(f"{rel}:/{n}: only in {'old' if n in names_a else 'new'}")
+        for n in sorted(set(names_a) - set(names_b)):
+            out.append(f"{rel}:/{n}: only in old")
+        for n in sorted(set(names_b) - set(names_a)):
+            ADDED.append(f"{rel}:/{n}")
         objs = [("", a, b)] + [(n, a[n], b[n]) for n in sorted(set(names_a) & set(names_b))]
         for n, x, y in objs:
             if volatile(n):
@@ -75,6 +98,8 @@ def compare_h5(fa, fb, rel, out):
                 if k not in ax or k not in ay or not same_value(ax[k], ay[k]):
                     out.append(f"{rel}:/{n}@{k}: {ax.get(k)!r} vs {ay.get(k)!r}")
             if isinstance(x, h5py.Dataset) and isinstance(y, h5py.Dataset):
+                if n.endswith("resolved_config") and settings_added(x[()], y[()], f"{rel}:/{n}"):
+                    continue
                 if not same_value(x[()], y[()]):
                     out.append(f"{rel}:/{n}: data differ (shape {x.shape} vs {y.shape})")
 
@@ -102,6 +127,8 @@ def main(old, new):
             compare_json(json.loads(pa.read_text()), json.loads(pb.read_text()), s, diffs)
         else:
             compared -= 1
+    for d in ADDED:
+        print("ADDED", d)
     for d in diffs:
         print("DIFF", d)
     print(f"{compared} files compared, {len(diffs)} differences")
