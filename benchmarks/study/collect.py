@@ -152,18 +152,38 @@ def fig4(work, out, n, ms):
     write(os.path.join(out, 'fig5.csv'), rows5)
 
 
-def fig9(work, out, runs, target, seed0):
+def fig9(work, out, runs, target, seed0, prefix='fig9', csv_name='fig9.csv'):
     rows = []
     for run in runs.split():
         n, count = (int(x) for x in run.split(':'))
         for s in range(int(seed0), int(seed0) + count):
-            name = f'fig9_{n}_s{s}'
+            name = f'{prefix}_{n}_s{s}'
             row = {'N': n, 'seed': s, 'target': float(target), **pack_row(work, name), **perm_row(work, name)}
+            if prefix == 'fig9p':
+                row.update(tensor_row(work, name))
             h5 = os.path.join(work, name + '.h5')
             if os.path.exists(h5) and not row['status'].startswith('failed'):
                 row['M_error'], row['psd_ks'] = psd_errors(h5, 0.5)
             rows.append(row)
-    write(os.path.join(out, 'fig9.csv'), rows)
+    write(os.path.join(out, csv_name), rows)
+
+
+def tensor_row(work, name):
+    """The periodic tensor of `perm --json`: diagonal, largest off-diagonal, asymmetry."""
+    path = os.path.join(work, name + '.perm.json')
+    if not os.path.exists(path):
+        return {}
+    t = json.load(open(path)).get('tensor')
+    if not t:
+        return {}
+    K = t['K']
+    off = max(abs(K[a][b]) for a in range(3) for b in range(3) if a != b)
+    return {'Kxx': K[0][0], 'Kyy': K[1][1], 'Kzz': K[2][2], 'K_offdiag_max': off, 'asymmetry': t['asymmetry'],
+            'eig_min': t['eigenvalues'][0], 'eig_max': t['eigenvalues'][2]}
+
+
+def fig9p(work, out, runs, target, seed0):
+    fig9(work, out, runs, target, seed0, 'fig9p', 'fig9_periodic.csv')
 
 
 # Zick & Homsy (1982, J. Fluid Mech. 115, Table 2): simple cubic arrays, solid fraction c and the
@@ -404,5 +424,5 @@ def fig9_table(out):
 
 if __name__ == '__main__':
     kind, args = sys.argv[1], sys.argv[2:]
-    {'fig4': fig4, 'fig9': fig9, 'pack': pack, 'perm': perm, 'lattices': lattices, 'dem_dt': dem_dt, 'settle_dt': settle_dt, 'viscosity': viscosity, 'hidden': hidden, 'fig9-table': fig9_table}[kind](*args)
+    {'fig4': fig4, 'fig9': fig9, 'fig9p': fig9p, 'pack': pack, 'perm': perm, 'lattices': lattices, 'dem_dt': dem_dt, 'settle_dt': settle_dt, 'viscosity': viscosity, 'hidden': hidden, 'fig9-table': fig9_table}[kind](*args)
     sys.exit(0)

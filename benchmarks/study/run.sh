@@ -11,6 +11,8 @@
 #             frictionless), then PFV permeability of each (3 axes) -> fig5.csv
 #   fig9      M = 0.5 packings at porosity $FIG9_TARGET for each "N:seeds" of $FIG9_RUNS, PFV
 #             permeability of each (3 axes) -> fig9.csv
+#   fig9p     the same in periodic cells (cloud.periodic: [0, 1, 2]; perm gives the full tensor)
+#             for each "N:seeds" of $FIG9P_RUNS -> fig9_periodic.csv
 #   pack      the lubrication schedule (friction factor per step) against packing time and
 #             accuracy -> pack_schedule.csv
 #   perm      speed against accuracy of `perm`: CHOLMOD and AMG-CG at several tolerances on the
@@ -28,7 +30,7 @@
 # Environment: P2F (default build/apps/pore2field/pore2field), THREADS (dem.threads, default 1:
 # the study is a set of independent runs), OUT (results, default benchmarks/results/study, or
 # $WORK/results with --quick), WORK (run folder, default build/study_runs), DOCS (charts, default
-# docs, or $OUT with --quick), FIG4_N, FIG4_MS, FIG9_RUNS, FIG9_TARGET, PERM_EXTRA (text or HDF5
+# docs, or $OUT with --quick), FIG4_N, FIG4_MS, FIG9_RUNS, FIG9P_RUNS, FIG9_TARGET, PERM_EXTRA (text or HDF5
 # packings), SEED0 (first seed, 1).
 set -euo pipefail
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
@@ -48,6 +50,7 @@ if [ $QUICK = 1 ]; then
   FIG4_MS=${FIG4_MS:-"0 0.5 1"}
   FIG9_RUNS=${FIG9_RUNS:-"300:2 600:1"}
   FIG9_TARGET=${FIG9_TARGET:-0.36}
+  FIG9P_RUNS=${FIG9P_RUNS:-"2000:1"}
   HIDDEN_FINES=${HIDDEN_FINES:-1500}
 else
   WORK=${WORK:-build/study_runs}
@@ -57,6 +60,10 @@ else
   FIG4_MS=${FIG4_MS:-"0 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1"}
   FIG9_RUNS=${FIG9_RUNS:-"5000:20 10000:20 20000:20 50000:20 100000:1 200000:1"}  # the paper's: ~7 h of one core
   FIG9_TARGET=${FIG9_TARGET:-0.315}
+  # Periodic cells (not in the default steps: `run.sh fig9p`). Below ~2 000 spheres of this
+  # mixture the cell is less than twice a coarse diameter and a coarse sphere would touch its
+  # own image: the DEM refuses it.
+  FIG9P_RUNS=${FIG9P_RUNS:-"2000:5 5000:5 10000:3 20000:2"}
 fi
 PERM_EXTRA=${PERM_EXTRA:-}
 STEPS=${*:-fig4 fig9 pack perm lattices dem_dt coupled hidden plots}
@@ -116,6 +123,19 @@ step_fig4() {
     [ -f "$WORK/$name.perm.json" ] || perm "$name"
   done
   $PY $STUDY/collect.py fig4 "$WORK" "$OUT" "$FIG4_N" "$FIG4_MS"
+}
+
+step_fig9p() {
+  local run n count s name
+  for run in $FIG9P_RUNS; do
+    n=${run%%:*}; count=${run##*:}
+    for s in $(seq "$SEED0" $((SEED0 + count - 1))); do
+      name="fig9p_${n}_s$s"
+      pack "$name" "$n" 0.5 "$FIG9_TARGET" "$s" 's/^  seed: .*/&\n  periodic: [0, 1, 2]/'
+      [ -f "$WORK/$name.perm.json" ] || perm "$name"
+    done
+  done
+  $PY $STUDY/collect.py fig9p "$WORK" "$OUT" "$FIG9P_RUNS" "$FIG9_TARGET" "$SEED0"
 }
 
 step_fig9() {
@@ -305,7 +325,7 @@ step_plots() {
 
 for step in $STEPS; do
   case $step in
-    fig4|fig9|pack|perm|lattices|dem_dt|coupled|hidden|plots) "step_$step" ;;
+    fig4|fig9|fig9p|pack|perm|lattices|dem_dt|coupled|hidden|plots) "step_$step" ;;
     *) echo "study: unknown step '$step'" >&2; exit 2 ;;
   esac
 done

@@ -150,9 +150,11 @@ YAML
   config_examples_run)
     # Every file in config/ runs, shortened to a few hundred spheres.
     for f in "$src"/config/*.yaml; do
-      # (400 spheres jam looser than the full sample: the target is relaxed to 0.47.)
+      # (400 spheres jam looser than the full sample: the target is relaxed to 0.47; a periodic
+      # cell of the paper's mixture needs ~2 000 to be over twice a coarse diameter.)
       # Coupled stages run 1 ms of simulated time.
-      sed -e 's/^\(  n:\) *[0-9]*/\1 400/' -e 's/^\(  directory:\).*/\1 out/' \
+      n=400; grep -q '^  periodic: \[' "$f" && n=2000
+      sed -e "s/^\(  n:\) *[0-9]*/\1 $n/" -e 's/^\(  directory:\).*/\1 out/' \
           -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.47/' -e 's/^\(    duration:\).*/\1 1 ms/' "$f" > short.yaml
       run_p2f 0 validate short.yaml
       run_p2f 0 pack short.yaml -o "p_$(basename "$f" .yaml).h5"
@@ -238,6 +240,42 @@ YAML
     run_p2f 0 perm p.h5
     grep -q "model's range\|size ratio" <<<"$out" && fail "a dense packing of the paper's beads warned: $out"
     true ;;
+  pack_periodic_then_tensor)
+    # A periodic cell packed without walls, then its full tensor: one factorisation, three
+    # solves, symmetric and positive definite, mass balance per direction; the DEM stages
+    # refuse a periodic packing by name.
+    cat > per.yaml <<YAML
+psd:
+  kind: monodisperse
+  diameter: 1 mm
+cloud:
+  n: 500
+  seed: 3
+  periodic: [0, 1, 2]
+dem:
+  gravity: [0, 0, 0]
+pack:
+  target_porosity: 0.40
+output:
+  directory: out
+  name: per
+YAML
+    run_p2f 0 pack per.yaml -o per.h5
+    contains "porosity"
+    run_p2f 0 perm per.h5 --tensor --json -o perm.h5
+    /usr/bin/python3 -c "
+import json, sys
+d = json.loads(sys.argv[1]); t = d['tensor']
+assert d['periodic'] and t['full'] and t['asymmetry'] < 1e-10 and min(t['eigenvalues']) > 0, t
+assert len(d['axes']) == 3 and all(a['mass_balance'] < 1e-10 for a in d['axes']), d['axes']
+assert all(abs(d['axes'][a]['K'] / t['K'][a][a] - 1) < 1e-15 for a in range(3)), d
+" "$out" || fail "perm --tensor on a periodic packing is not the expected JSON: $out"
+    [ -s perm.h5 ] && [ -s perm.xdmf ] || fail "perm -o did not write perm.h5 and perm.xdmf"
+    run_p2f 0 perm per.h5 --tensor
+    contains "periodic along x, y, z"; contains "principal directions"; contains "eigenvalues"
+    printf 'stages:\n  load:\n    kind: load\n    packing: per.h5\n  settle:\n    kind: settle\noutput:\n  directory: out\n' > settle.yaml
+    run_p2f 2 run settle.yaml
+    contains "stages.settle: the packing is periodic" ;;
   perm_json_and_output)
     small_case
     run_p2f 0 pack small.yaml -o p.h5

@@ -174,5 +174,5 @@ TEST_CASE("config: a section reader can be used on its own", "[config]") {
   CHECK(c.n == 5);
   CHECK(c.seed == 9);
   CHECK(context.resolved.key_paths() ==
-        std::vector<std::string>{"cloud.n", "cloud.porosity", "cloud.aspect", "cloud.seed"});
+        std::vector<std::string>{"cloud.n", "cloud.porosity", "cloud.aspect", "cloud.seed", "cloud.periodic"});
 }
