@@ -1,11 +1,12 @@
 /// \file DEM throughput benchmark: particle-steps per second on a dense static packing.
 ///
-///   bench_dem make <mono|bi> <N> <out.txt> [seed]
+///   bench_dem make <mono|bi> <N> <out.txt> [seed] [--periodic]
 ///       builds a dense, mechanically stable packing with the packer (loose cloud, growth and
 ///       lubrication to a target porosity, relaxation with the material friction restored) and
 ///       writes it as `x y z r` text at the packing's own scale; prints one CSV line
 ///       (make_kind,n,seed,status,porosity,target_porosity,steps,rebuilds,seconds,
-///       coordination,unbalanced_force,mean_stress).
+///       coordination,unbalanced_force,mean_stress). --periodic: a periodic cell (no walls),
+///       written with its '# periodic x y z' line, which `time` reads back.
 ///   bench_dem time <packing.txt> <steps> <threads> [warmup]
 ///       loads the packing, builds a DemEngine (E = 1e7, alpha = 0.5, friction 30 deg,
 ///       density 2500, fixed frictionless walls at the packing's box, Cundall damping 0.2,
@@ -52,7 +53,7 @@ particles::Material bench_material() {
   return m;
 }
 
-int make(const std::string& kind, long n, const std::string& out, unsigned long seed) {
+int make(const std::string& kind, long n, const std::string& out, unsigned long seed, bool periodic) {
   particles::PsdParams psd;
   packing::PackParams pp;
   pp.target_stress = 1e4;
@@ -77,6 +78,7 @@ int make(const std::string& kind, long n, const std::string& out, unsigned long 
   particles::LooseCloudParams cp;
   cp.n = n;
   cp.seed = seed;
+  if (periodic) cp.periodic = {0, 1, 2};
   dem::DemParams dp;  // automatic threads, damping 0.2, automatic time step
   if (std::getenv("P2F_THREADS")) dp.threads = std::atoi(std::getenv("P2F_THREADS"));
   // Size ratio 5: in the first growth steps a fine sphere caught between two growing coarse
@@ -122,7 +124,7 @@ dem::DemEngine make_engine(const particles::Packing& p, int threads) {
   dp.time_step = 0.0;  // automatic: 0.5 x critical
   if (std::getenv("P2F_DT")) dp.time_step = std::atof(std::getenv("P2F_DT"));
   dem::WallParams walls;  // six fixed, frictionless walls
-  return dem::DemEngine(p.spheres, p.box, bench_material(), dp, walls);
+  return dem::DemEngine(p.spheres, p.box, bench_material(), dp, walls, p.periodic);  // a '# periodic' line: no walls there
 }
 
 // Hand timing of the phases of a step, with the engine's public API only: step() as a whole
@@ -207,6 +209,8 @@ int main(int argc, char** argv) {
   make_cmd->add_option("N", make_n, "Number of spheres")->required();
   make_cmd->add_option("out", make_out, "Packing file to write (.txt)")->required();
   make_cmd->add_option("seed", make_seed, "Seed of the loose cloud")->capture_default_str();
+  bool make_periodic = false;
+  make_cmd->add_flag("--periodic", make_periodic, "A periodic cell along x, y and z (no walls)");
 
   std::string time_path;
   long time_steps = 0;
@@ -223,7 +227,7 @@ int main(int argc, char** argv) {
              "P2F_BENCH_PHASES (set: time the phases of a step on stderr)");
   if (const std::optional<int> rc = p2f::bench::parse_arguments(app, argc, argv)) return *rc;
   try {
-    if (*make_cmd) return make(make_kind, make_n, make_out, make_seed);
+    if (*make_cmd) return make(make_kind, make_n, make_out, make_seed, make_periodic);
     if (*time_cmd) return time_run(time_path, time_steps, time_threads, time_warmup);
   } catch (const std::exception& ex) {
     fmt::print(stderr, "bench_dem: {}\n", ex.what());

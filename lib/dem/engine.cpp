@@ -59,8 +59,10 @@ DemEngine::DemEngine(particles::ParticleSet spheres, const Box& box, const parti
   if (state_.spheres.empty()) throw InputError("dem: no spheres");
   for (std::size_t i = 0; i < state_.spheres.n(); ++i) {
     const Vec3& x = state_.spheres.position[i];
-    if (!((x.array() >= box.lo.array()).all() && (x.array() <= box.hi.array()).all()) ||
-        !(state_.spheres.radius[i] > 0.0)) {
+    bool inside = true;  // along a periodic axis anywhere: put back in the cell by the first rebuild
+    for (int a = 0; a < 3; ++a)
+      inside = inside && (periodic[static_cast<std::size_t>(a)] ? std::isfinite(x[a]) : x[a] >= box.lo[a] && x[a] <= box.hi[a]);
+    if (!inside || !(state_.spheres.radius[i] > 0.0)) {
       throw InputError(fmt::format("dem: sphere id {} at ({}, {}, {}) with radius {} is not a sphere "
                                    "of positive radius centred inside the box",
                                    state_.spheres.id[i], x[0], x[1], x[2], state_.spheres.radius[i]));
