@@ -1,5 +1,5 @@
 #pragma once
-/// \file The periodic cell of a DEM sample (docs/model.md section 1.4): along a periodic axis
+/// \file The periodic cell of a DEM sample (docs/model.md section 1, "The periodic cell"): along a periodic axis
 /// the box is one period of an infinite sample. There is no wall on that axis; a pair of spheres
 /// interacts through the nearest images of each other (minimum image: the cell's edge is at
 /// least twice the largest contact reach, checked at every neighbour search); a sphere that

@@ -1,5 +1,5 @@
 #pragma once
-/// \file The permeability tensor (docs/model.md section 5.2).
+/// \file The permeability tensor (docs/model.md section 5, "The periodic cell and the permeability tensor").
 ///
 /// Periodic cell: the pressure is p(x) = u(x) - dp/L (e_b . x) with u periodic, so a throat
 /// that leaves the cell through a face carries the jump dp of the imposed mean gradient along
