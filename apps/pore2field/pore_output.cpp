@@ -9,7 +9,7 @@ namespace p2f::app {
 
 io::PoreFrame pore_frame(const particles::Packing& packing, const pfv::PermeabilityReport& r) {
   using namespace triangulation;
-  io::PoreFrame f = sim::pore_mesh_frame(r.mesh, packing.spheres);
+  io::PoreFrame f = sim::pore_mesh_frame(r.mesh, r.mesh_spheres.n() > 0 ? r.mesh_spheres : packing.spheres);
   for (const auto& a : r.axes)
     f.cell_fields.push_back({std::string("pressure_") + axis_name[a.axis], "Pa", a.flow.cell_pressure, {}});
   f.cell_fields.push_back({"void_volume", "m^3", r.geometry.void_volume, {}});
@@ -58,7 +58,7 @@ void write_permeability_output(const std::string& path, const particles::Packing
   meta.resolved_config = options_yaml;
   io::ResultsWriter w(path, meta);
   const io::PoreFrame frame = pore_frame(packing, r);
-  w.write_frame(0.0, 0, packing.spheres, {}, &frame);
+  w.write_frame(0.0, 0, r.mesh_spheres.n() > 0 ? r.mesh_spheres : packing.spheres, {}, &frame);
   w.finish();
 }
 

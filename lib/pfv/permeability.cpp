@@ -89,21 +89,9 @@ AxisPermeability permeability_from_flow(FlowSolution flow, int axis, const Box& 
 
 namespace {
 
-/// A periodic packing whose largest sphere is not below 1/8 of the cell edge (the limit of
-/// CGAL's periodic triangulation) as k^3 copies of itself in a cell k times larger: the same
-/// infinite medium, so the same K (k the smallest that passes). Empty when not needed.
-particles::Packing periodic_supercell(const particles::Packing& p) {
-  if (!p.all_periodic() || p.spheres.empty()) return {};
-  const auto& r = p.spheres.radius;
-  const Real r_max = *std::max_element(r.begin(), r.end());
-  const Real edge = p.box.size().minCoeff();
-  int k = 1;
-  while (!(r_max < k * edge / 8)) ++k;
-  if (k == 1) return {};
-  if (k > 8) return {};  // a sphere as large as the cell: left to the triangulation's error
-  spdlog::info("perm: the largest radius {:.4g} m is not below 1/8 of the periodic cell's edge {:.4g} m (CGAL's "
-               "periodic triangulation): meshing {}^3 copies of the cell, the same periodic medium",
-               r_max, edge, k);
+/// k^3 copies of a periodic packing in a cell k times larger: the same infinite medium, so the
+/// same K.
+particles::Packing periodic_copies(const particles::Packing& p, int k) {
   particles::Packing s;
   s.periodic = p.periodic;
   s.box = Box{p.box.lo, p.box.lo + k * p.box.size()};
@@ -114,6 +102,31 @@ particles::Packing periodic_supercell(const particles::Packing& p) {
         for (std::size_t i = 0; i < p.spheres.n(); ++i)
           s.spheres.add(p.spheres.position[i] + Vec3(x, y, z).cwiseProduct(size), p.spheres.radius[i]);
   return s;
+}
+
+/// The pore mesh of a packing; a periodic cell that CGAL's periodic triangulation cannot take
+/// (a sphere not below 1/8 of the edge, or too few spheres for its 1-sheeted covering, e.g. one
+/// unit cell of an array) is meshed as k^3 copies of itself, k the smallest that works (up to
+/// 8). `meshed` receives the packing that was meshed.
+triangulation::PoreMesh mesh_of(const particles::Packing& p, particles::Packing& meshed) {
+  if (!p.all_periodic()) return triangulation::triangulate(p);
+  const Real r_max = *std::max_element(p.spheres.radius.begin(), p.spheres.radius.end());
+  const Real edge = p.box.size().minCoeff();
+  int k = 1;
+  while (k < 8 && !(r_max < k * edge / 8)) ++k;
+  for (;; ++k) {
+    try {
+      if (k == 1) return triangulation::triangulate(p);
+      meshed = periodic_copies(p, k);
+      triangulation::PoreMesh mesh = triangulation::triangulate(meshed);
+      spdlog::info("perm: the periodic cell is meshed as {}^3 copies of itself ({} spheres; CGAL's periodic "
+                   "triangulation needs radii below 1/8 of the edge and enough spheres for its covering): the same "
+                   "periodic medium", k, meshed.spheres.n());
+      return mesh;
+    } catch (const triangulation::PeriodicCoverError&) {
+      if (k >= 8) throw;
+    }
+  }
 }
 
 /// The periodic problem: the tensor, and the axes asked for as permeameter-like rows.
@@ -157,12 +170,13 @@ PermeabilityReport measure_permeability(const particles::Packing& packing, const
   r.box = packing.box;
   r.box_inferred = packing.box_inferred;
   Stopwatch clock;
-  const particles::Packing supercell = periodic_supercell(packing);
-  r.mesh = triangulation::triangulate(supercell.spheres.n() > 0 ? supercell : packing);
+  particles::Packing copies;
+  r.mesh = mesh_of(packing, copies);
   r.times.add("triangulate", clock.seconds());
   if (progress) progress->update(1);
   clock.restart();
-  r.geometry = compute_pore_geometry(r.mesh, supercell.spheres.n() > 0 ? supercell.spheres : packing.spheres, flow);
+  r.geometry = compute_pore_geometry(r.mesh, copies.spheres.n() > 0 ? copies.spheres : packing.spheres, flow);
+  r.mesh_spheres = std::move(copies.spheres);
   r.measures = measure_packing(packing);
   r.estimates = empirical_estimates(r.measures);
   r.times.add("geometry", clock.seconds());

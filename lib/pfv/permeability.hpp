@@ -85,6 +85,9 @@ struct PermeabilityReport {
   PhaseTimes times;               ///< triangulate, geometry, assemble, analyse, factorise, solve, fluxes [s].
   PoreGeometry geometry;          ///< Kept for output files.
   triangulation::PoreMesh mesh;   ///< Kept for output files.
+  /// The spheres the mesh's vertices refer to when they are not the packing's: the k^3 copies
+  /// of a periodic cell too small for CGAL (empty otherwise).
+  particles::ParticleSet mesh_spheres;
 };
 
 /// The whole permeameter: triangulation, pore geometry, one pressure solve per axis (one mesh,

@@ -181,7 +181,7 @@ PoreMesh triangulate_periodic(const particles::Packing& packing) {
                                    box.lo.z() + L));
   pt.insert(points.begin(), points.end(), true);  // dummy points first: a 1-sheeted covering at once
   if (!pt.is_1_cover())
-    throw InputError(fmt::format("periodic triangulation: {} spheres are too few for a periodic pore mesh of "
+    throw PeriodicCoverError(fmt::format("periodic triangulation: {} spheres are too few for a periodic pore mesh of "
                                  "this cell (CGAL could not reach its 1-sheeted covering); use a larger cell",
                                  s.n()));
   PoreMesh mesh;

@@ -3,6 +3,7 @@
 /// triangulate.cpp).
 
 #include "particles/packing.hpp"
+#include "core/error.hpp"
 #include "triangulation/pore_mesh.hpp"
 
 namespace p2f::triangulation {
@@ -13,6 +14,13 @@ namespace p2f::triangulation {
 /// Throws InputError for an empty packing, an invalid box, a sphere centre outside the box or
 /// a non-finite coordinate or radius (naming the sphere).
 PoreMesh triangulate(const particles::Packing& packing, const TriangulationParams& params = {});
+
+/// A periodic packing too small or too loose for CGAL's periodic triangulation (its 1-sheeted
+/// covering): the caller may mesh copies of the cell instead.
+class PeriodicCoverError : public InputError {
+ public:
+  using InputError::InputError;
+};
 
 /// Benchmark floor: seconds CGAL needs to insert the same weighted points (spheres and wall
 /// spheres, range insertion with spatial sorting) and nothing else.

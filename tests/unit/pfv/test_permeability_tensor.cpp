@@ -93,6 +93,21 @@ TEST_CASE("periodic: sc, bcc and fcc arrays give an isotropic diagonal tensor to
   }
 }
 
+TEST_CASE("periodic: one unit cell of an array gives the K of the infinite array", "[pfv][periodic]") {
+  // One unit cell (1, 2 or 4 spheres, radii far above CGAL's 1/8 of the edge) is meshed as
+  // copies of itself; the same infinite array as 7^3 unit cells, so the same tensor (1e-12:
+  // round-off over different meshes).
+  for (const auto& [name, basis, r] : {std::tuple{"sc", sc, 0.45}, std::tuple{"bcc", bcc, 0.4}, std::tuple{"fcc", fcc, 0.33}}) {
+    INFO(name);
+    const PermeabilityReport one = tensor_of(array(basis, 1, r, true, 0.25));
+    const PermeabilityReport many = tensor_of(array(basis, 7, r, true, 0.25));
+    CHECK(one.mesh_spheres.n() >= 64 * basis.size());
+    check_isotropic(one, 1e-12);
+    CHECK(one.tensor->K(0, 0) == Approx(many.tensor->K(0, 0)).epsilon(1e-12));
+    CHECK(one.measures.porosity == Approx(many.measures.porosity).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("periodic: an array's K does not depend on the cell size or the array's position", "[pfv][periodic]") {
   // Exact properties of the periodic problem: 6^3 and 8^3 unit cells, and the array shifted
   // by 0, 0.25 and 0.5 of a cell, are the same infinite array. 1e-12: round-off of sums over
@@ -202,8 +217,12 @@ TEST_CASE("periodic: cells CGAL's periodic triangulation cannot take are refused
   p.box.hi.z() = 9;  // not a cube
   CHECK_THROWS_WITH(tensor_of(p), Catch::Contains("not a cube"));
   CHECK_THROWS_AS(tensor_of(p), InputError);
-  // Radii at or above 1/8 of the edge (the one unit cell of an array).
-  CHECK_THROWS_WITH(tensor_of(array(sc, 2, 0.45, true, 0.25)), Catch::Contains("not below 1/8 of the cell edge"));
+  // A sphere as large as the cell: no number of copies helps.
+  particles::Packing one;
+  one.box = Box{Vec3::Zero(), Vec3::Constant(1)};
+  one.periodic = {true, true, true};
+  one.spheres.add(Vec3::Constant(0.5), 1.2);
+  CHECK_THROWS_WITH(tensor_of(one), Catch::Contains("not below 1/8 of the cell edge"));
   // Periodic along some axes only.
   particles::Packing q = array(sc, 8, 0.45, false, 0.5);
   q.periodic = {true, true, false};
