@@ -41,7 +41,7 @@ wall, rss_kb = t.split()
 j = json.load(open(path))
 T = j['times']
 ph = lambda k: T.get(k, 0.0)
-axis = [a for a in j['axes'] if a['axis'] == 2][0]
+axis = [a for a in j['axes'] if a['axis'] in (2, 'z')][0]
 asym = j.get('tensor', {}).get('asymmetry', 0.0) if mode == 'periodic_tensor' else 0.0
 perm_s = sum(v for k, v in T.items() if k != 'read')
 print(f"{case},{j['n_spheres']},{mode},{run},{wall},{perm_s:.4f},{ph('triangulate'):.4f},{ph('geometry'):.4f},"

@@ -38,7 +38,7 @@ def main(src, k, out, walled):
     rs = np.tile(r, k ** 3)
     top = lo + k * edge
     with open(out, 'w') as f:
-        f.write(f'# {"walled" if walled else "periodic"} tiling {k}^3 of {src}\n')
+        f.write(f'# {k}^3 tiling of {src} ({"walled box" if walled else "periodic cell"})\n')
         f.write('# box ' + ' '.join(repr(float(v)) for v in list(lo) + list(top)) + '\n')
         if not walled:
             f.write('# periodic x y z\n')
