@@ -36,12 +36,18 @@ struct ForceInput {
 };
 
 /// x_j - x_i, the nearest periodic image along the periodic axes when `Periodic`.
+/// Centres lie within the Verlet margin of the cell, so |d_a| < 1.5 L_a and the nearest image is
+/// at most one period away: two compares (rarely taken) instead of a division and a rounding,
+/// which made the periodic step 1.6 x the walled one.
 template <bool Periodic>
 inline Vec3 separation(const ForceInput& in, std::size_t i, std::size_t j) {
   Vec3 d = in.position[j] - in.position[i];
   if constexpr (Periodic)
-    for (int a = 0; a < 3; ++a)
-      if (in.period[a] > 0.0) d[a] -= in.period[a] * std::nearbyint(d[a] / in.period[a]);
+    for (int a = 0; a < 3; ++a) {
+      const Real L = in.period[a];
+      if (d[a] > 0.5 * L && L > 0.0) d[a] -= L;
+      else if (d[a] < -0.5 * L && L > 0.0) d[a] += L;
+    }
   return d;
 }
 
