@@ -124,10 +124,10 @@ void DemEngine::set_up_cell(const std::array<bool, 3>& periodic) {
                                    "infinite sample would fall forever",
                                    state_.params.gravity.x(), state_.params.gravity.y(), state_.params.gravity.z(),
                                    "xyz"[a]));
-    for (int w : {2 * a, 2 * a + 1})
-      if (state_.wall_params.faces[static_cast<std::size_t>(w)].mode != WallMode::fixed)
-        throw InputError(fmt::format("walls.{}.mode: the {} axis is periodic, it has no wall to move", wall_name(w),
-                                     "xyz"[a]));
+    const int w = 2 * a;  // the min face; the max face's control drives the cell's edge
+    if (state_.wall_params.faces[static_cast<std::size_t>(w)].mode != WallMode::fixed)
+      throw InputError(fmt::format("walls.{}.mode: the {} axis is periodic, it has no wall; its cell edge follows "
+                                   "walls.{}", wall_name(w), "xyz"[a], wall_name(w + 1)));
   }
 }
 
@@ -391,6 +391,72 @@ void DemEngine::integrate(bool gathered) {
   state_.verlet.max_travel = std::sqrt(travel2) + growth;
 }
 
+void DemEngine::measure_cell_stress() {
+  PeriodicCell& cell = state_.cell;
+  bool servoed = false;
+  for (int a = 0; a < 3; ++a)
+    servoed = servoed || (cell.periodic(a) && state_.wall_params.faces[static_cast<std::size_t>(2 * a + 1)].mode == WallMode::stress);
+  if (!servoed) return;
+  // Serial sums in slot order: the same whatever the thread count.
+  Vec3 fd = Vec3::Zero(), kdd = Vec3::Zero();
+  const PairContacts& c = state_.pairs;
+  const auto& x = state_.spheres.position;
+  for (std::size_t s = 0; s < c.size(); ++s) {
+    if (c.overlap[s] <= 0.0) continue;
+    const Vec3 d = cell.minimum_image(x[static_cast<std::size_t>(c.second[s])] - x[static_cast<std::size_t>(c.first[s])]);
+    fd += c.force[s].cwiseProduct(d);
+    kdd += c.stiffness[s] * c.normal[s].cwiseProduct(c.normal[s]).cwiseProduct(d).cwiseProduct(d);
+  }
+  const Box& box = state_.walls.box;
+  const Real volume = box.volume();
+  for (int a = 0; a < 3; ++a) {
+    if (!cell.periodic(a)) continue;
+    // sigma_aa = (1/V) sum f_a d_a; stretching the cell by dL changes each normal force by
+    // k_n n_a^2 d_a dL / L, so d sigma_aa / d L = (1/(V L)) sum k_n n_a^2 d_a^2.
+    cell.stress[a] = fd[a] / volume;
+    cell.stress_stiffness[a] = kdd[a] / (volume * box.size()[a]);
+    // The servo of the max face reads a face force and stiffness: sigma A and A d sigma / d L.
+    const auto w = static_cast<std::size_t>(2 * a + 1);
+    state_.walls.force[w] = cell.stress[a] * state_.walls.area(2 * a + 1);
+    state_.walls.stiffness[w] = cell.stress_stiffness[a] * state_.walls.area(2 * a + 1);
+  }
+}
+
+void DemEngine::deform_cell() {
+  PeriodicCell& cell = state_.cell;
+  const Real dt = state_.stepping.time_step;
+  Vec3 dL = Vec3::Zero();
+  for (int a = 0; a < 3; ++a) {
+    cell.strain_rate[a] = 0.0;
+    if (!cell.periodic(a)) continue;
+    const auto w = static_cast<std::size_t>(2 * a + 1);
+    state_.walls.velocity[w - 1] = 0.0;
+    dL[a] = state_.walls.velocity[w] * dt;
+  }
+  if (dL.isZero(0.0)) return;
+  // The spheres follow the cell affinely (homogeneous strain about the cell's lower corner).
+  // The cell's work on them is the change of the pair elastic energy as they move (exact, as
+  // for the walls: sigma A dL would lag the energy by a step).
+  const auto& law = detail::kernels_of(state_.params.contact_law);
+  const Real before = law.normal_energy_now(force_input(), state_.pairs, state_.wall_contacts);
+  Vec3 scale = Vec3::Ones();
+  for (int a = 0; a < 3; ++a) {
+    if (dL[a] == 0.0) continue;
+    const Real L = cell.period[a];
+    scale[a] = (L + dL[a]) / L;
+    cell.strain_rate[a] = dL[a] / (dt * L);
+    cell.period[a] = L + dL[a];
+    state_.walls.box.hi[a] = state_.walls.box.lo[a] + cell.period[a];
+    state_.walls.displacement[static_cast<std::size_t>(2 * a + 1)] += dL[a];
+    if (!(cell.period[a] > 0.0))
+      throw RunError(fmt::format("dem: the periodic cell collapsed along {} at step {}", "xyz"[a], state_.stepping.step_count));
+  }
+  const Vec3& lo = state_.walls.box.lo;
+  for (Vec3& x : state_.spheres.position) x = lo + (x - lo).cwiseProduct(scale);
+  state_.energy.work_in += law.normal_energy_now(force_input(), state_.pairs, state_.wall_contacts) - before;
+  state_.verlet.max_travel += dL.cwiseAbs().maxCoeff();
+}
+
 void DemEngine::move_walls() {
   state_.walls.force = state_.walls.external_force;
   state_.walls.stiffness.fill(0.0);
@@ -401,7 +467,9 @@ void DemEngine::move_walls() {
     state_.walls.force[static_cast<std::size_t>(w)] += -wall_sign(w) * state_.wall_contacts.force[s][wall_axis(w)];
     state_.walls.stiffness[static_cast<std::size_t>(w)] += state_.wall_contacts.stiffness[s];
   }
+  if (state_.cell.any()) measure_cell_stress();
   state_.walls.velocity = wall_velocities(state_.wall_params, state_.walls, state_.stepping.time_step, 1e-3 * state_.verlet.min_radius);
+  if (state_.cell.any()) deform_cell();
   if (std::all_of(state_.walls.velocity.begin(), state_.walls.velocity.end(), [](Real v) { return v == 0.0; })) return;
   // Work of the walls on the spheres: the change of the sphere-wall elastic energy as the walls
   // move past the (momentarily fixed) spheres. Exact, where force x displacement would miss the
@@ -411,6 +479,7 @@ void DemEngine::move_walls() {
   Real wall_travel = 0.0;
   for (int w = 0; w < n_walls; ++w) {
     const std::size_t k = static_cast<std::size_t>(w);
+    if (state_.cell.periodic(wall_axis(w))) continue;  // moved with the cell (deform_cell)
     const Real dx = state_.walls.velocity[k] * state_.stepping.time_step;
     state_.walls.displacement[k] += dx;
     const int a = wall_axis(w);
@@ -562,7 +631,7 @@ detail::ForceInput DemEngine::force_input() const {
   return {state_.spheres.position, state_.spheres.velocity, state_.spheres.angular_velocity, state_.spheres.radius,
           state_.material.young_modulus, state_.material.stiffness_ratio, std::tan(state_.material.friction_angle),
           std::tan(state_.wall_params.friction_angle), state_.stepping.time_step, &state_.walls.box, &state_.walls.velocity, threads_,
-          state_.cell.period};
+          state_.cell.period, state_.cell.strain_rate};
 }
 
 }  // namespace p2f::dem

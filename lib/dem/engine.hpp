@@ -156,6 +156,11 @@ class DemEngine {
   void set_up_cell(const std::array<bool, 3>& periodic);
   /// Puts every sphere back in the periodic cell, counting the edges it moved by.
   void wrap_into_cell();
+  /// The cell's Love-Weber normal stresses and their stiffness, as face forces for the servo
+  /// of a periodic axis in stress mode.
+  void measure_cell_stress();
+  /// Changes the periodic edges by their face velocities, the spheres following affinely.
+  void deform_cell();
   void sort_spatially();
   void rebuild();
   void update_time_step();

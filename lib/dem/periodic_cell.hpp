@@ -7,8 +7,11 @@
 /// image counter along that axis changes by one, so unwrapped positions (displacements,
 /// diffusion) are position + image x edge.
 ///
-/// The cell is orthogonal and of fixed size so far (no imposed velocity gradient or stress
-/// servo on the cell).
+/// The cell is orthogonal. Each periodic axis is controlled by the control of its max face
+/// (`walls.<axis>_max`): fixed, an imposed rate of change of the edge (mode velocity: the edge
+/// grows at `velocity`), or servoed to a target normal stress sigma_aa (mode stress, the
+/// Love-Weber stress of the cell); the spheres follow the cell affinely (homogeneous strain:
+/// isotropic, oedometric or triaxial). Shear of the cell is not implemented.
 
 #include "core/state_fields.hpp"
 #include "core/types.hpp"
@@ -27,6 +30,14 @@ struct PeriodicCell {
   /// Per sphere: the number of cell edges it was moved by along x, y, z when put back in the
   /// cell (unwrapped = position + image x period).
   std::vector<std::int32_t> image_x, image_y, image_z;
+  /// Rate of strain of the cell during the last step, dL_a / dt / L_a [1/s] (0 along walled
+  /// axes): the affine velocity field added to the relative velocity at the contacts.
+  Vec3 strain_rate = Vec3::Zero();
+  /// Per axis, from the last step: the Love-Weber normal stress sigma_aa [Pa] (compressive
+  /// positive) and its derivative with the edge, d sigma_aa / d L_a [Pa/m], when the axis is
+  /// servoed.
+  Vec3 stress = Vec3::Zero();
+  Vec3 stress_stiffness = Vec3::Zero();
 
   bool periodic(int axis) const { return period[axis] > 0.0; }
   bool any() const { return period.x() > 0.0 || period.y() > 0.0 || period.z() > 0.0; }
@@ -50,6 +61,9 @@ void describe(Self& c, V& v) {
   v.field("image_x", c.image_x, "1", state::Per::sphere);
   v.field("image_y", c.image_y, "1", state::Per::sphere);
   v.field("image_z", c.image_z, "1", state::Per::sphere);
+  v.field("strain_rate", c.strain_rate, "1/s");
+  v.field("stress", c.stress, "Pa");
+  v.field("stress_stiffness", c.stress_stiffness, "Pa/m");
 }
 
 }  // namespace p2f::dem

@@ -273,9 +273,33 @@ assert all(abs(d['axes'][a]['K'] / t['K'][a][a] - 1) < 1e-15 for a in range(3)),
     [ -s perm.h5 ] && [ -s perm.xdmf ] || fail "perm -o did not write perm.h5 and perm.xdmf"
     run_p2f 0 perm per.h5 --tensor
     contains "periodic along x, y, z"; contains "principal directions"; contains "eigenvalues"
-    printf 'stages:\n  load:\n    kind: load\n    packing: per.h5\n  settle:\n    kind: settle\noutput:\n  directory: out\n' > settle.yaml
-    run_p2f 2 run settle.yaml
-    contains "stages.settle: the packing is periodic" ;;
+    # The cell compressed by a settle stage (each axis follows its max face's control; the
+    # same rate on the three keeps it a cube, which the periodic pore mesh needs), the packing
+    # written periodic, its tensor measured again.
+    cat > settle.yaml <<YAML
+dem:
+  gravity: [0, 0, 0]
+stages:
+  load:
+    kind: load
+    packing: per.h5
+  squeeze:
+    kind: settle
+    walls:
+      x_max: {mode: velocity, velocity: -1 mm/s}
+      y_max: {mode: velocity, velocity: -1 mm/s}
+      z_max: {mode: velocity, velocity: -1 mm/s}
+  measure:
+    kind: permeameter
+output:
+  directory: out
+  name: squeezed
+YAML
+    run_p2f 0 run settle.yaml
+    contains "stage squeeze: ok"; contains "periodic along x, y, z"
+    printf 'stages:\n  load:\n    kind: load\n    packing: per.h5\n  wet:\n    kind: consolidation\n    duration: 1 ms\noutput:\n  directory: out\n' > cons.yaml
+    run_p2f 2 run cons.yaml
+    contains "stages.wet: the packing is periodic" ;;
   perm_json_and_output)
     small_case
     run_p2f 0 pack small.yaml -o p.h5

@@ -31,6 +31,7 @@ struct ForceInput {
   const std::array<Real, n_walls>* wall_velocity = nullptr;  ///< Outward [m/s].
   int threads = 1;
   Vec3 period = Vec3::Zero();  ///< Periodic cell edge per axis, 0 along walled axes [m].
+  Vec3 strain_rate = Vec3::Zero();  ///< Of the periodic cell [1/s]: the affine velocity field.
 
   bool periodic() const { return period.x() > 0.0 || period.y() > 0.0 || period.z() > 0.0; }
 };
@@ -105,8 +106,9 @@ void sphere_sphere_loop(const ForceInput& in, PairContacts& c) {
     }
     // Relative velocity of j's contact point with respect to i's (contact point at the middle
     // of the overlap), its tangential part.
-    const Vec3 vrel = (in.velocity[j] + in.angular_velocity[j].cross(-(rj - 0.5 * d) * n)) -
-                      (in.velocity[i] + in.angular_velocity[i].cross((ri - 0.5 * d) * n));
+    Vec3 vrel = (in.velocity[j] + in.angular_velocity[j].cross(-(rj - 0.5 * d) * n)) -
+                (in.velocity[i] + in.angular_velocity[i].cross((ri - 0.5 * d) * n));
+    if constexpr (Periodic) vrel += in.strain_rate.cwiseProduct(dx);  // the cell's homogeneous strain
     const Vec3 vt = vrel - vrel.dot(n) * n;
     shear = update_shear(shear, vt, in.stiffness_ratio * kn, in.dt, in.tan_friction * fn);
     c.shear[s] = shear;

@@ -39,12 +39,12 @@ void Checkpointer::write(const dem::DemEngine& e, const RunState& run) const {
 
 dem::DemEngine& Context::engine() {
   if (resume) return *sample.engine;
-  if (!sample.engine && sample.packing.any_periodic())
-    throw InputError(fmt::format("stages.{}: the packing is periodic; the DEM stages (settle, consolidation, flow) "
-                                 "run in walled boxes only so far (the permeameter stage takes periodic packings)",
+  if (sample.packing.any_periodic() && stage.kind != StageKind::settle)
+    throw InputError(fmt::format("stages.{}: the packing is periodic; the coupled stages (consolidation, flow) run in "
+                                 "walled boxes only so far (settle and the permeameter take periodic packings)",
                                  stage.name));
   if (!sample.engine) sample.engine.emplace(sample.packing.spheres, sample.packing.box, settings.material, settings.dem,
-                                            stage.walls);
+                                            stage.walls, sample.packing.periodic);
   else sample.engine->wall_params() = stage.walls;
   return *sample.engine;
 }

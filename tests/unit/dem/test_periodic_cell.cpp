@@ -1,8 +1,9 @@
 // The periodic cell (dem/periodic_cell.hpp): minimum-image candidate pairs against the brute
 // force for every combination of periodic axes and size ratio; a sphere leaving through one face
 // comes back through the other with its contacts and momentum; the Love-Weber stress of a
-// compressed periodic lattice against the analytic value; a periodic run restarts bit for bit;
-// and the inputs a periodic cell cannot take are refused.
+// compressed periodic lattice against the analytic value, also while the cell compresses it;
+// the stress servo of the cell (isotropic, oedometric); periodic runs restart bit for bit; and
+// the inputs a periodic cell cannot take are refused.
 #include "core/error.hpp"
 #include "dem/broad_phase.hpp"
 #include "dem/engine.hpp"
@@ -174,12 +175,139 @@ TEST_CASE("dem: a periodic cell refuses gravity along it, moving walls on it and
                     Catch::Contains("component along the periodic axis z"));
   CHECK_NOTHROW(DemEngine(s, box, glass(), down, {}, {true, true, false}));
   WallParams w;
-  w.faces[static_cast<std::size_t>(x_max)].mode = WallMode::stress;
-  w.faces[static_cast<std::size_t>(x_max)].target_stress = 1e3;
+  w.faces[static_cast<std::size_t>(x_min)].mode = WallMode::stress;
+  w.faces[static_cast<std::size_t>(x_min)].target_stress = 1e3;
   CHECK_THROWS_WITH(DemEngine(s, box, glass(), no_gravity(), w, {true, false, false}),
-                    Catch::Contains("walls.x_max.mode: the x axis is periodic"));
+                    Catch::Contains("walls.x_min.mode: the x axis is periodic, it has no wall; its cell edge follows walls.x_max"));
   particles::ParticleSet big;
   big.add(Vec3(1e-3, 1e-3, 1e-3), 3e-3);
   CHECK_THROWS_WITH(DemEngine(big, box, glass(), no_gravity(), {}, {true, true, true}),
                     Catch::Contains("below twice the largest contact reach"));
+}
+
+TEST_CASE("dem: a periodic lattice compressed by the cell keeps the analytic stress", "[dem][periodic]") {
+  // The cell's edges shrink at an imposed rate (walls.<axis>_max velocity < 0); the spheres
+  // follow affinely, so a simple cubic lattice stays one, every sphere's forces cancel, and the
+  // stress is the analytic k_n d a / a^3 at the current spacing a = L / n, d = 2 r - a.
+  const int n = 5;
+  const Real a0 = 1e-3, r = 0.5e-3;
+  particles::ParticleSet s;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) s.add(a0 * Vec3(i + 0.5, j + 0.5, k + 0.5), r);
+  WallParams w;
+  for (Wall f : {x_max, y_max, z_max}) {
+    w.faces[static_cast<std::size_t>(f)].mode = WallMode::velocity;
+    w.faces[static_cast<std::size_t>(f)].velocity = -1e-3;  // m/s
+  }
+  DemEngine e(s, Box{Vec3::Zero(), Vec3::Constant(n * a0)}, glass(), no_gravity(), w, {true, true, true});
+  for (int k = 0; k < 400; ++k) {
+    const Status st = e.step();
+    INFO(st.message);
+    REQUIRE(st.ok());
+  }
+  const Real L = e.walls().box.size().x();
+  REQUIRE(L < n * a0 * (1 - 1e-4));  // compressed by ~4e-4 of the edge
+  CHECK(e.cell().period.x() == L);
+  // The forces are those of the last force pass, one step before the last compression.
+  const Real L_forces = L + 1e-3 * e.time_step();
+  const Real a = L_forces / n;
+  const DemMeasures m = measure(e);
+  REQUIRE(m.n_contacts == static_cast<std::size_t>(3 * n * n * n));
+  Real kn = 0, d = 0;
+  for (std::size_t q = 0; q < e.contacts().size(); ++q)
+    if (e.contacts().overlap[q] > 0) {
+      kn = e.contacts().stiffness[q];
+      d = e.contacts().overlap[q];
+    }
+  // Every contact has the lattice's overlap (positions round to ~1e-12 of d; 1e-9 leaves room for
+  // the 400 affine maps' roundings)...
+  for (std::size_t q = 0; q < e.contacts().size(); ++q)
+    if (e.contacts().overlap[q] > 0) REQUIRE(e.contacts().overlap[q] == Approx(d).epsilon(1e-9));
+  CHECK(d == Approx(2 * r - a).epsilon(1e-6));  // (the time step of the last pass is not exactly known here)
+  // ... and the measure pairs those forces with the current branch vectors and volume.
+  const Real now = L / n;
+  const Real expected = kn * d * now / (now * now * now);
+  for (int x = 0; x < 3; ++x) {
+    CHECK(m.stress(x, x) == Approx(expected).epsilon(1e-9));
+    for (int y = 0; y < 3; ++y)
+      if (x != y) CHECK(std::abs(m.stress(x, y)) < 1e-9 * expected);
+  }
+  CHECK(e.cell().strain_rate.x() == Approx(-1e-3 / L_forces).epsilon(1e-9));
+  // Still a lattice: every sphere where the affine map puts it.
+  Real off = 0;
+  const Real spacing = L / n;
+  for (std::size_t i = 0; i < e.particles().n(); ++i) {
+    const Vec3 x = e.particles().position[i];
+    for (int c = 0; c < 3; ++c) off = std::max(off, std::abs(x[c] / spacing - std::floor(x[c] / spacing) - 0.5));
+  }
+  CHECK(off < 1e-9);
+}
+
+TEST_CASE("dem: a periodic cell servoed to isotropic and oedometric stress reaches it", "[dem][periodic]") {
+  // A jittered simple cubic lattice of 216 spheres, frictional, damped; the servo of the max
+  // faces drives the edges to the target normal stresses (Love-Weber, compressive positive).
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<Real> u(-1.0, 1.0);
+  const int n = 6;
+  const Real a = 1e-3;
+  particles::ParticleSet s;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) s.add(a * (Vec3(i + 0.5, j + 0.5, k + 0.5) + 0.02 * Vec3(u(rng), u(rng), u(rng))), 0.49e-3 * (1 + 0.02 * u(rng)));
+  DemParams p = no_gravity();
+  p.damping = 0.3;
+  const Box box{Vec3::Zero(), Vec3::Constant(n * a)};
+  for (bool oedometric : {false, true}) {
+    INFO((oedometric ? "oedometric" : "isotropic"));
+    WallParams w;
+    for (Wall f : {x_max, y_max, z_max}) {
+      if (oedometric && f != z_max) continue;
+      w.faces[static_cast<std::size_t>(f)].mode = WallMode::stress;
+      w.faces[static_cast<std::size_t>(f)].target_stress = 2e4;
+    }
+    DemEngine e(s, box, glass(), p, w, {true, true, true});
+    for (int k = 0; k < 30000; ++k) {
+      const Status st = e.step();
+      INFO(st.message);
+      REQUIRE(st.ok());
+    }
+    const DemMeasures m = measure(e);
+    INFO("stress diagonal " << m.stress.diagonal().transpose() << ", edges " << e.walls().box.size().transpose());
+    CHECK(m.stress(2, 2) == Approx(2e4).epsilon(0.02));
+    CHECK(e.cell().stress.z() == Approx(m.stress(2, 2)).epsilon(1e-9));  // the servo reads the same stress
+    if (oedometric) {
+      CHECK(e.walls().box.size().x() == n * a);  // lateral edges fixed
+      CHECK(e.walls().box.size().y() == n * a);
+    } else {
+      CHECK(m.stress(0, 0) == Approx(2e4).epsilon(0.02));
+      CHECK(m.stress(1, 1) == Approx(2e4).epsilon(0.02));
+    }
+  }
+}
+
+TEST_CASE("dem: a servoed periodic run restarts bit for bit", "[dem][periodic]") {
+  const int n = 5;
+  const Real a = 1e-3;
+  particles::ParticleSet s;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) s.add(a * Vec3(i + 0.5, j + 0.5, k + 0.5 + 0.03 * ((i + j) % 2)), 0.495e-3);
+  WallParams w;
+  w.faces[static_cast<std::size_t>(z_max)].mode = WallMode::stress;
+  w.faces[static_cast<std::size_t>(z_max)].target_stress = 1e4;
+  w.faces[static_cast<std::size_t>(x_max)].mode = WallMode::velocity;
+  w.faces[static_cast<std::size_t>(x_max)].velocity = -2e-3;
+  DemParams p = no_gravity();
+  p.damping = 0.2;
+  const Box box{Vec3::Zero(), Vec3::Constant(n * a)};
+  DemEngine whole(s, box, glass(), p, w, {true, true, true});
+  for (int k = 0; k < 2000; ++k) REQUIRE(whole.step().ok());
+  DemEngine half(s, box, glass(), p, w, {true, true, true});
+  for (int k = 0; k < 1000; ++k) REQUIRE(half.step().ok());
+  DemEngine resumed = DemEngine::restore(half.snapshot());
+  for (int k = 0; k < 1000; ++k) REQUIRE(resumed.step().ok());
+  CHECK(first_difference(whole.snapshot(), resumed.snapshot()) == "");
+  CHECK(whole.walls().box.size().x() < n * a);
+  CHECK(whole.cell().stress.z() > 0);
 }
