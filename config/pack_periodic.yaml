@@ -19,7 +19,7 @@ psd:
 cloud:
   n: 5000                       # the cell must be over twice a coarse diameter: >= ~2 000 spheres here
   porosity: 0.7
-  aspect: [1, 1, 1]             # a cube: the periodic pore mesh (CGAL) needs one
+  aspect: [1, 1, 1]             # a cube: CGAL's exact periodic triangulation (others: by translates)
   seed: 1
   periodic: [0, 1, 2]           # x, y and z
 

@@ -104,19 +104,23 @@ particles::Packing periodic_copies(const particles::Packing& p, int k) {
   return s;
 }
 
-/// The pore mesh of a packing; a periodic cell that CGAL's periodic triangulation cannot take
-/// (a sphere not below 1/8 of the edge, or too few spheres for its 1-sheeted covering, e.g. one
-/// unit cell of an array) is meshed as k^3 copies of itself, k the smallest that works (up to
-/// 8). `meshed` receives the packing that was meshed.
+/// The pore mesh of a packing; a periodic cell that neither CGAL's periodic triangulation nor
+/// the translates can mesh (one unit cell of an ordered array: radii above 1/8 of the edge,
+/// and translates whose rounding breaks the symmetric degeneracy differently) is meshed as k^3
+/// copies of itself by CGAL, k the smallest that works (up to 8). `meshed` receives the packing
+/// that was meshed.
 triangulation::PoreMesh mesh_of(const particles::Packing& p, particles::Packing& meshed) {
   if (!p.all_periodic()) return triangulation::triangulate(p);
   const Real r_max = *std::max_element(p.spheres.radius.begin(), p.spheres.radius.end());
   const Real edge = p.box.size().minCoeff();
-  int k = 1;
+  try {
+    return triangulation::triangulate(p);  // CGAL's periodic triangulation, or the translates
+  } catch (const triangulation::PeriodicCoverError&) {
+  }
+  int k = 2;
   while (k < 8 && !(r_max < k * edge / 8)) ++k;
   for (;; ++k) {
     try {
-      if (k == 1) return triangulation::triangulate(p);
       meshed = periodic_copies(p, k);
       triangulation::PoreMesh mesh = triangulation::triangulate(meshed);
       spdlog::info("perm: the periodic cell is meshed as {}^3 copies of itself ({} spheres; CGAL's periodic "

@@ -260,6 +260,15 @@ PeriodicFlow solve_periodic(const PoreMesh& mesh, const PoreGeometry& geometry, 
       if (const Status s = solver->solve(rhs, x); !s.ok())
         throw RunError(fmt::format("periodic flow: the solve along {}: {}", "xyz"[b], s.message));
       out.times.add("solve", solver->report().solve_s);
+      if (solver->report().used == linalg::SolverKind::cholmod) {
+        // One step of iterative refinement with the factor (one more back-substitution): the
+        // pores' balance to ~1e-14 of the flows, where a stretched or strongly polydisperse
+        // cell left 2e-12 after the plain solve.
+        const Eigen::VectorXd residual = rhs - A * x;
+        Eigen::VectorXd dx;
+        if (const Status s = solver->solve(residual, dx); s.ok()) x += dx;
+        out.times.add("solve", solver->report().solve_s);
+      }
     }
     clock.restart();
     fluxes(net, clusters, geometry, x, b, pressure_drop, out);

@@ -17,8 +17,11 @@
 #include <CGAL/version.h>
 #include <fmt/format.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <unordered_map>
 #include <utility>
@@ -245,6 +248,172 @@ PoreMesh triangulate_periodic(const particles::Packing& packing) {
   return mesh;
 }
 
+/// A vertex of the extended triangulation of a periodic packing: sphere `sphere` translated by
+/// `offset` cell edges (from its wrapped centre).
+struct Translate {
+  std::int32_t sphere;
+  std::array<std::int32_t, 3> offset;
+};
+
+/// The vertices of a cell as (sphere, offset relative to the cell's smallest sphere), sorted: one
+/// key per class of translates.
+using CellKey = std::array<std::int64_t, 4>;
+
+struct CellKeyHash {
+  std::size_t operator()(const CellKey& k) const {
+    std::size_t h = 1469598103934665603ull;
+    for (std::int64_t x : k) h = (h ^ static_cast<std::size_t>(x)) * 1099511628211ull;
+    return h;
+  }
+};
+
+/// The periodic mesh of a non-cubic cell (or one with spheres CGAL's periodic triangulation
+/// cannot take): the regular triangulation of the spheres and their translates within `margin`
+/// of the cell. A cell of it is kept when its smallest sphere is the untranslated one (one
+/// representative per class of translates); its neighbours are found as translates of kept
+/// cells. Empty when the margin is too thin (a neighbour that is no kept cell's translate, or an
+/// orthosphere that reaches past the margin): the caller widens it.
+std::optional<PoreMesh> triangulate_with_translates(const particles::Packing& packing, const Vec3& edge,
+                                                    const std::vector<Vec3>& wrapped,
+                                                    const std::vector<std::array<std::int32_t, 3>>& wraps, Real margin) {
+  const auto& s = packing.spheres;
+  const Vec3 lo = packing.box.lo, hi = packing.box.lo + edge;
+  std::array<int, 3> reach{};
+  for (int a = 0; a < 3; ++a) reach[static_cast<std::size_t>(a)] = static_cast<int>(std::ceil(margin / edge[a]));
+  std::vector<Translate> translates;
+  std::vector<std::pair<WeightedPoint, VertexRef>> points;
+  for (std::size_t i = 0; i < s.n(); ++i)
+    for (int ox = -reach[0]; ox <= reach[0]; ++ox)
+      for (int oy = -reach[1]; oy <= reach[1]; ++oy)
+        for (int oz = -reach[2]; oz <= reach[2]; ++oz) {
+          const Vec3 p = wrapped[i] + Vec3(ox, oy, oz).cwiseProduct(edge);
+          if ((p.array() < (lo.array() - margin)).any() || (p.array() >= (hi.array() + margin)).any()) continue;
+          points.emplace_back(WeightedPoint(BarePoint(p.x(), p.y(), p.z()), s.radius[i] * s.radius[i]),
+                              static_cast<VertexRef>(translates.size()));
+          translates.push_back({static_cast<std::int32_t>(i), {ox, oy, oz}});
+        }
+  Regular rt;
+  rt.insert(points.begin(), points.end());
+  const auto n_spheres = static_cast<std::int64_t>(s.n());
+  // The smallest sphere of a cell and its offset; the class key.
+  auto key_of = [&](Regular::Cell_handle c, std::array<std::int32_t, 3>& base) {
+    int m = 0;
+    for (int i = 1; i < 4; ++i)
+      if (translates[static_cast<std::size_t>(c->vertex(i)->info())].sphere <
+          translates[static_cast<std::size_t>(c->vertex(m)->info())].sphere)
+        m = i;
+    base = translates[static_cast<std::size_t>(c->vertex(m)->info())].offset;
+    CellKey k{};
+    for (int i = 0; i < 4; ++i) {
+      const Translate& t = translates[static_cast<std::size_t>(c->vertex(i)->info())];
+      std::int64_t code = t.sphere;
+      for (int a = 0; a < 3; ++a) code = code * 16 + (t.offset[static_cast<std::size_t>(a)] - base[static_cast<std::size_t>(a)] + 8);
+      k[static_cast<std::size_t>(i)] = code;
+    }
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  (void)n_spheres;
+  std::unordered_map<CellKey, CellIndex, CellKeyHash> kept;
+  std::vector<Regular::Cell_handle> cells;
+  for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
+    std::array<std::int32_t, 3> base{};
+    const CellKey k = key_of(c, base);
+    if (base != std::array<std::int32_t, 3>{0, 0, 0}) continue;
+    if (!kept.emplace(k, static_cast<CellIndex>(cells.size())).second) return std::nullopt;  // a duplicated class
+    cells.push_back(c);
+  }
+  PoreMesh mesh;
+  mesh.box = Box{lo, hi};
+  mesh.periodic = true;
+  const std::size_t n = cells.size();
+  mesh.cell_vertices.resize(n);
+  mesh.cell_neighbours.resize(n);
+  mesh.cell_walls.assign(n, 0);
+  mesh.neighbour_shift.resize(n);
+  std::unordered_map<std::uint64_t, std::int32_t> image_of;
+  std::vector<char> is_vertex(s.n(), 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto c = cells[k];
+    // The orthosphere must stay clear of the spheres the margin left out.
+    Eigen::Matrix3d A;
+    Vec3 rhs;
+    const Translate& t0 = translates[static_cast<std::size_t>(c->vertex(0)->info())];
+    const Vec3 p0 = wrapped[static_cast<std::size_t>(t0.sphere)] + Vec3(t0.offset[0], t0.offset[1], t0.offset[2]).cwiseProduct(edge);
+    const Real w0 = s.radius[static_cast<std::size_t>(t0.sphere)] * s.radius[static_cast<std::size_t>(t0.sphere)];
+    for (int i = 1; i < 4; ++i) {
+      const Translate& t = translates[static_cast<std::size_t>(c->vertex(i)->info())];
+      const Vec3 p = wrapped[static_cast<std::size_t>(t.sphere)] + Vec3(t.offset[0], t.offset[1], t.offset[2]).cwiseProduct(edge);
+      const Real wi = s.radius[static_cast<std::size_t>(t.sphere)] * s.radius[static_cast<std::size_t>(t.sphere)];
+      A.row(i - 1) = 2.0 * (p - p0).transpose();
+      rhs[i - 1] = (p - p0).squaredNorm() - wi + w0;
+    }
+    const Vec3 centre = p0 + A.fullPivLu().solve(rhs);
+    const Real r_max = *std::max_element(s.radius.begin(), s.radius.end());
+    const Real reach2 = std::max((centre - p0).squaredNorm() - w0, 0.0) + r_max * r_max;
+    const Real clearance = std::min((centre - (lo - Vec3::Constant(margin))).minCoeff(),
+                                    ((hi + Vec3::Constant(margin)) - centre).minCoeff());
+    if (!centre.allFinite() || clearance * clearance < reach2) return std::nullopt;
+    for (int i = 0; i < 4; ++i) {
+      const Translate& t = translates[static_cast<std::size_t>(c->vertex(i)->info())];
+      const std::uint64_t code = static_cast<std::uint64_t>(t.sphere) * 4096 +
+                                 static_cast<std::uint64_t>((t.offset[0] + 8) * 256 + (t.offset[1] + 8) * 16 + (t.offset[2] + 8));
+      const auto [it, added] = image_of.try_emplace(code, static_cast<std::int32_t>(mesh.images.size()));
+      if (added) {
+        const auto& wr = wraps[static_cast<std::size_t>(t.sphere)];
+        mesh.images.push_back(Image{t.sphere, {t.offset[0] - wr[0], t.offset[1] - wr[1], t.offset[2] - wr[2]}});
+      }
+      if (t.offset == std::array<std::int32_t, 3>{0, 0, 0}) is_vertex[static_cast<std::size_t>(t.sphere)] = 1;
+      mesh.cell_vertices[k][static_cast<std::size_t>(i)] = it->second;
+      const auto nb = c->neighbor(i);
+      if (rt.is_infinite(nb)) return std::nullopt;
+      std::array<std::int32_t, 3> base{};
+      const auto found = kept.find(key_of(nb, base));
+      if (found == kept.end()) return std::nullopt;
+      mesh.cell_neighbours[k][static_cast<std::size_t>(i)] = found->second;
+      for (int a = 0; a < 3; ++a)
+        mesh.neighbour_shift[k][static_cast<std::size_t>(i)][static_cast<std::size_t>(a)] =
+            static_cast<std::int8_t>(base[static_cast<std::size_t>(a)]);
+    }
+  }
+  for (std::size_t i = 0; i < s.n(); ++i) {
+    if (is_vertex[i]) ++mesh.n_sphere_vertices;
+    else mesh.hidden_spheres.push_back(static_cast<std::int32_t>(i));
+  }
+  if (const std::string problem = mesh.check_invariants(s.n()); !problem.empty()) return std::nullopt;
+  return mesh;
+}
+
+}  // namespace
+
+PoreMesh triangulate_by_translates(const particles::Packing& packing) {
+  check_input(packing);
+  if (!packing.all_periodic()) throw InputError("triangulation: the packing is not periodic along x, y and z");
+  const auto& s = packing.spheres;
+  const Vec3 edge = packing.box.size();
+  std::vector<Vec3> wrapped(s.n());
+  std::vector<std::array<std::int32_t, 3>> wraps(s.n());
+  for (std::size_t i = 0; i < s.n(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      const Real k = std::floor((s.position[i][a] - packing.box.lo[a]) / edge[a]);
+      wraps[i][static_cast<std::size_t>(a)] = static_cast<std::int32_t>(k);
+      wrapped[i][a] = s.position[i][a] - k * edge[a];
+    }
+  }
+  const Real r_max = *std::max_element(s.radius.begin(), s.radius.end());
+  Real margin = 4.0 * r_max;
+  for (int attempt = 0; attempt < 6; ++attempt, margin *= 1.5) {
+    if (margin > 4.0 * edge.maxCoeff()) break;
+    if (std::optional<PoreMesh> mesh = triangulate_with_translates(packing, edge, wrapped, wraps, margin)) return *mesh;
+  }
+  throw PeriodicCoverError(fmt::format(
+      "periodic triangulation: the {:g} x {:g} x {:g} m cell gave no consistent periodic mesh from its translates "
+      "(an ordered array whose translates round differently, or too few spheres); a cubic cell uses CGAL's exact "
+      "periodic triangulation instead", edge.x(), edge.y(), edge.z()));
+}
+
+namespace {
+
 }  // namespace
 
 PoreMesh triangulate(const particles::Packing& packing, const TriangulationParams& params) {
@@ -253,7 +422,21 @@ PoreMesh triangulate(const particles::Packing& packing, const TriangulationParam
   if (packing.any_periodic() && !packing.all_periodic())
     throw InputError("triangulation: the packing is periodic along some axes only; the pore mesh is either "
                      "walled (no periodic axis) or periodic along all three");
-  if (packing.all_periodic()) return triangulate_periodic(packing);
+  if (packing.all_periodic()) {
+    // A cube with radii below 1/8 of the edge: CGAL's periodic triangulation (exact on
+    // translates, so ordered arrays too); otherwise the translates in a regular triangulation.
+    const Vec3 e = packing.box.size();
+    const Real r_max = *std::max_element(packing.spheres.radius.begin(), packing.spheres.radius.end());
+    const bool cube = std::abs(e.y() - e.x()) <= 1e-12 * e.x() && std::abs(e.z() - e.x()) <= 1e-12 * e.x();
+    if (cube && r_max < e.x() / 8) {
+      try {
+        return triangulate_periodic(packing);
+      } catch (const PeriodicCoverError&) {
+        return triangulate_by_translates(packing);
+      }
+    }
+    return triangulate_by_translates(packing);
+  }
   const auto& s = packing.spheres;
   auto points = weighted_points(packing, params);
   Regular rt;

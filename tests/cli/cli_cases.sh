@@ -273,9 +273,9 @@ assert all(abs(d['axes'][a]['K'] / t['K'][a][a] - 1) < 1e-15 for a in range(3)),
     [ -s perm.h5 ] && [ -s perm.xdmf ] || fail "perm -o did not write perm.h5 and perm.xdmf"
     run_p2f 0 perm per.h5 --tensor
     contains "periodic along x, y, z"; contains "principal directions"; contains "eigenvalues"
-    # The cell compressed by a settle stage (each axis follows its max face's control; the
-    # same rate on the three keeps it a cube, which the periodic pore mesh needs), the packing
-    # written periodic, its tensor measured again.
+    # The cell servoed to an isotropic stress by a settle stage (each axis follows its max
+    # face's control; the edges end slightly unequal, a non-cubic cell meshed by translates),
+    # the packing written periodic, its tensor measured again.
     cat > settle.yaml <<YAML
 dem:
   gravity: [0, 0, 0]
@@ -286,9 +286,9 @@ stages:
   squeeze:
     kind: settle
     walls:
-      x_max: {mode: velocity, velocity: -1 mm/s}
-      y_max: {mode: velocity, velocity: -1 mm/s}
-      z_max: {mode: velocity, velocity: -1 mm/s}
+      x_max: {mode: stress, target_stress: 20 kPa}
+      y_max: {mode: stress, target_stress: 20 kPa}
+      z_max: {mode: stress, target_stress: 20 kPa}
   measure:
     kind: permeameter
 output:

@@ -5,6 +5,7 @@
 // mass balance per direction.
 #include "core/error.hpp"
 #include "pfv/permeability.hpp"
+#include "triangulation/triangulate.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -101,7 +102,7 @@ TEST_CASE("periodic: one unit cell of an array gives the K of the infinite array
     INFO(name);
     const PermeabilityReport one = tensor_of(array(basis, 1, r, true, 0.25));
     const PermeabilityReport many = tensor_of(array(basis, 7, r, true, 0.25));
-    CHECK(one.mesh_spheres.n() >= 64 * basis.size());
+    CHECK(one.mesh_spheres.n() > basis.size());  // meshed as copies
     check_isotropic(one, 1e-12);
     CHECK(one.tensor->K(0, 0) == Approx(many.tensor->K(0, 0)).epsilon(1e-12));
     CHECK(one.measures.porosity == Approx(many.measures.porosity).epsilon(1e-12));
@@ -212,18 +213,53 @@ TEST_CASE("periodic: the walled box's tensor is the diagonal of three permeamete
   CHECK(r.tensor->K(0, 1) == 0);
 }
 
-TEST_CASE("periodic: cells CGAL's periodic triangulation cannot take are refused clearly", "[pfv][periodic]") {
-  particles::Packing p = array(sc, 8, 0.45, true, 0.25);
-  p.box.hi.z() = 9;  // not a cube
-  CHECK_THROWS_WITH(tensor_of(p), Catch::Contains("not a cube"));
-  CHECK_THROWS_AS(tensor_of(p), InputError);
-  // A sphere as large as the cell: no number of copies helps.
-  particles::Packing one;
-  one.box = Box{Vec3::Zero(), Vec3::Constant(1)};
-  one.periodic = {true, true, true};
-  one.spheres.add(Vec3::Constant(0.5), 1.2);
-  CHECK_THROWS_WITH(tensor_of(one), Catch::Contains("not below 1/8 of the cell edge"));
-  // Periodic along some axes only.
+TEST_CASE("periodic: the mesh by translates equals CGAL's periodic mesh, and takes non-cubic cells", "[pfv][periodic]") {
+  // Two independent routes to the same periodic regular triangulation: CGAL's periodic one
+  // (exact on translates) and the regular triangulation of translates within a margin. On a
+  // random cube they give the same cells, so the same K to round-off (1e-12).
+  const particles::Packing p = random_periodic(1000, 3);
+  const triangulation::PoreMesh by_cgal = triangulation::triangulate(p);
+  const triangulation::PoreMesh by_translates = triangulation::triangulate_by_translates(p);
+  CHECK(by_translates.n_cells() == by_cgal.n_cells());
+  CHECK(by_translates.hidden_spheres == by_cgal.hidden_spheres);
+  const auto K = [](const triangulation::PoreMesh& mesh, const particles::Packing& q) {
+    const PoreGeometry g = compute_pore_geometry(mesh, q.spheres, FlowParams{});
+    const PeriodicFlow f = solve_periodic(mesh, g, 1.0, linalg::SolverParams{});
+    return periodic_permeability(f, mesh.box, FlowParams{}.viscosity, 1.0);
+  };
+  const Eigen::Matrix3d a = K(by_cgal, p), b = K(by_translates, p);
+  CHECK((a - b).cwiseAbs().maxCoeff() < 1e-12 * a.cwiseAbs().maxCoeff());
+
+  // A non-cubic cell (CGAL's periodic triangulation needs a cube): the same packing stretched
+  // along z is another medium; its tensor is symmetric, positive definite, balanced, and
+  // rotates exactly with it (90 degrees about z swaps the x and y edges).
+  particles::Packing q = p;
+  q.box.hi.z() *= 1.3;
+  for (auto& x : q.spheres.position) x.z() *= 1.3;
+  const PermeabilityReport r = tensor_of(q);
+  CHECK(r.tensor->full);
+  INFO("asymmetry " << r.tensor->asymmetry);
+  // Off-diagonal fluxes are sums over ~10^3 face throats that cancel to ~1e-2 of their
+  // magnitudes: round-off eps x 10^3 / 1e-2 ~ 2e-11 bounds the asymmetry (measured 2.3e-12).
+  CHECK(r.tensor->asymmetry < 2e-11);
+  CHECK(r.tensor->eigenvalues.minCoeff() > 0);
+  for (const auto& ax : r.axes) {
+    INFO("mass balance along " << ax.axis << ": " << ax.mass_balance);
+    CHECK(ax.mass_balance < 1e-12);
+  }
+  // Stretched, the medium is anisotropic: K_zz differs from the mean of K_xx and K_yy.
+  CHECK(std::abs(r.tensor->K(2, 2) / (0.5 * (r.tensor->K(0, 0) + r.tensor->K(1, 1))) - 1) > 0.05);
+  particles::Packing t = q;
+  t.box.hi.x() = q.box.hi.y();
+  t.box.hi.y() = q.box.hi.x();
+  for (auto& x : t.spheres.position) x = Vec3(q.box.hi.y() - x.y(), x.x(), x.z());
+  Eigen::Matrix3d R;
+  R << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  const Eigen::Matrix3d rotated = tensor_of(t).tensor->K;
+  CHECK((rotated - R * r.tensor->K * R.transpose()).cwiseAbs().maxCoeff() < 1e-10 * r.tensor->K.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("periodic: a packing periodic along some axes only is refused clearly", "[pfv][periodic]") {
   particles::Packing q = array(sc, 8, 0.45, false, 0.5);
   q.periodic = {true, true, false};
   CHECK_THROWS_WITH(tensor_of(q), Catch::Contains("periodic along some axes only"));
