@@ -194,64 +194,15 @@ void partners_of_periodic(Index i, std::span<const Vec3> position, std::span<con
 
 }  // namespace
 
-CandidatePairs find_candidate_pairs_periodic(std::span<const Vec3> position, std::span<const Real> radius,
-                                             Real margin, const Vec3& cell_lo, const Vec3& period, int threads,
-                                             BroadPhaseStats* stats) {
-  if (position.size() != radius.size())
-    throw RunError(fmt::format("broad phase: {} positions but {} radii", position.size(), radius.size()));
-  CandidatePairs pairs;
-  if (position.empty()) return pairs;
-  const Real r_max = *std::max_element(radius.begin(), radius.end());
-  for (int a = 0; a < 3; ++a)
-    if (period[a] > 0.0 && period[a] < 2.0 * (2.0 * r_max + 2.0 * margin))
-      throw RunError(fmt::format("dem: the periodic cell's edge along {} ({:g} m) is below twice the largest contact "
-                                 "reach ({:g} m): a pair could touch through two images; use a larger cell (more "
-                                 "spheres)",
-                                 "xyz"[a], period[a], 2.0 * r_max + 2.0 * margin));
-  const std::vector<GridLevel> levels = build_levels(position, radius, margin, cell_lo, period);
-  const Index n = static_cast<Index>(position.size());
-  const int n_threads = threads > 0 ? threads : omp_get_max_threads();
-  std::vector<std::vector<Index>> block_first(static_cast<std::size_t>(n_threads));
-  std::vector<std::vector<Index>> block_second(static_cast<std::size_t>(n_threads));
-#pragma omp parallel num_threads(n_threads)
-  {
-    const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-    const Index i0 = static_cast<Index>(static_cast<std::int64_t>(n) * t / nt);
-    const Index i1 = static_cast<Index>(static_cast<std::int64_t>(n) * (t + 1) / nt);
-    std::vector<Index>& f = block_first[static_cast<std::size_t>(t)];
-    std::vector<Index>& s = block_second[static_cast<std::size_t>(t)];
-    for (Index i = i0; i < i1; ++i) {
-      partners_of_periodic(i, position, radius, margin, period, levels, s);
-      f.resize(s.size(), i);
-    }
-  }
-  for (std::size_t t = 0; t < block_first.size(); ++t) {
-    pairs.first.insert(pairs.first.end(), block_first[t].begin(), block_first[t].end());
-    pairs.second.insert(pairs.second.end(), block_second[t].begin(), block_second[t].end());
-  }
-  if (stats) {
-    stats->n_levels = static_cast<int>(levels.size());
-    stats->n_cells = 0;
-    for (const GridLevel& g : levels) stats->n_cells += g.cell_start.size() - 1;
-    stats->n_candidates = pairs.size();
-  }
-  return pairs;
-}
+namespace {
 
-CandidatePairs find_candidate_pairs(std::span<const Vec3> position, std::span<const Real> radius,
-                                    Real margin, int threads, BroadPhaseStats* stats) {
-  if (position.size() != radius.size())
-    throw RunError(fmt::format("broad phase: {} positions but {} radii", position.size(), radius.size()));
-  if (position.size() > static_cast<std::size_t>(std::numeric_limits<Index>::max() / 2))
-    throw RunError(fmt::format("broad phase: {} spheres exceed the 32-bit index", position.size()));
-  CandidatePairs pairs;
-  if (position.empty()) return pairs;
-  const std::vector<GridLevel> levels = build_levels(position, radius, margin);
-  const Index n = static_cast<Index>(position.size());
+/// Every sphere's partners (`partners(i, out)` appends those j > i of sphere i in increasing
+/// j) over contiguous blocks of spheres per thread; concatenated in block order the list is
+/// the same whatever the number of threads.
+template <class Partners>
+CandidatePairs collect_pairs(Index n, int threads, const std::vector<GridLevel>& levels, BroadPhaseStats* stats,
+                             const Partners& partners) {
   const int n_threads = threads > 0 ? threads : omp_get_max_threads();
-  // Contiguous blocks of spheres per thread; concatenated in block order the list is the same
-  // whatever the number of threads.
   std::vector<std::vector<Index>> block_first(static_cast<std::size_t>(n_threads));
   std::vector<std::vector<Index>> block_second(static_cast<std::size_t>(n_threads));
 #pragma omp parallel num_threads(n_threads)
@@ -265,10 +216,11 @@ CandidatePairs find_candidate_pairs(std::span<const Vec3> position, std::span<co
     f.reserve(static_cast<std::size_t>(i1 - i0) * 8);
     s.reserve(static_cast<std::size_t>(i1 - i0) * 8);
     for (Index i = i0; i < i1; ++i) {
-      partners_of(i, position, radius, margin, levels, s);
+      partners(i, s);
       f.resize(s.size(), i);
     }
   }
+  CandidatePairs pairs;
   std::size_t total = 0;
   for (const auto& s : block_second) total += s.size();
   pairs.first.reserve(total);
@@ -284,6 +236,43 @@ CandidatePairs find_candidate_pairs(std::span<const Vec3> position, std::span<co
     stats->n_candidates = pairs.size();
   }
   return pairs;
+}
+
+void check_sizes(std::span<const Vec3> position, std::span<const Real> radius) {
+  if (position.size() != radius.size())
+    throw RunError(fmt::format("broad phase: {} positions but {} radii", position.size(), radius.size()));
+  if (position.size() > static_cast<std::size_t>(std::numeric_limits<Index>::max() / 2))
+    throw RunError(fmt::format("broad phase: {} spheres exceed the 32-bit index", position.size()));
+}
+
+}  // namespace
+
+CandidatePairs find_candidate_pairs_periodic(std::span<const Vec3> position, std::span<const Real> radius,
+                                             Real margin, const Vec3& cell_lo, const Vec3& period, int threads,
+                                             BroadPhaseStats* stats) {
+  check_sizes(position, radius);
+  if (position.empty()) return {};
+  const Real r_max = *std::max_element(radius.begin(), radius.end());
+  for (int a = 0; a < 3; ++a)
+    if (period[a] > 0.0 && period[a] < 2.0 * (2.0 * r_max + 2.0 * margin))
+      throw RunError(fmt::format("dem: the periodic cell's edge along {} ({:g} m) is below twice the largest contact "
+                                 "reach ({:g} m): a pair could touch through two images; use a larger cell (more "
+                                 "spheres)",
+                                 "xyz"[a], period[a], 2.0 * r_max + 2.0 * margin));
+  const std::vector<GridLevel> levels = build_levels(position, radius, margin, cell_lo, period);
+  return collect_pairs(static_cast<Index>(position.size()), threads, levels, stats,
+                       [&](Index i, std::vector<Index>& out) {
+                         partners_of_periodic(i, position, radius, margin, period, levels, out);
+                       });
+}
+
+CandidatePairs find_candidate_pairs(std::span<const Vec3> position, std::span<const Real> radius,
+                                    Real margin, int threads, BroadPhaseStats* stats) {
+  check_sizes(position, radius);
+  if (position.empty()) return {};
+  const std::vector<GridLevel> levels = build_levels(position, radius, margin);
+  return collect_pairs(static_cast<Index>(position.size()), threads, levels, stats,
+                       [&](Index i, std::vector<Index>& out) { partners_of(i, position, radius, margin, levels, out); });
 }
 
 CandidatePairs find_candidate_pairs_brute_force(std::span<const Vec3> position,
