@@ -93,10 +93,8 @@ def fig5(results, out):
     save(fig, out, 'validation_fig5.png')
 
 
-def fig9(results, out):
-    r9 = [r for r in rows(results, 'fig9.csv') if not math.isnan(num(r, 'K_star'))]
-    if not r9:
-        return
+def size_series(r9):
+    """Per N: mean and sample standard deviation of K* over seeds, and the seed count."""
     Ns = sorted({int(num(r, 'N')) for r in r9})
     mean, std, count = [], [], []
     for n in Ns:
@@ -104,12 +102,29 @@ def fig9(results, out):
         mean.append(k.mean())
         std.append(k.std(ddof=1) if len(k) > 1 else 0.0)
         count.append(len(k))
+    return Ns, mean, std, count
+
+
+def fig9(results, out):
+    r9 = [r for r in rows(results, 'fig9.csv') if not math.isnan(num(r, 'K_star'))]
+    if not r9:
+        return
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     for r in r9:
         ax.plot(num(r, 'N'), num(r, 'K_star'), '.', color='0.6')
-    ax.errorbar(Ns, mean, yerr=std, fmt='o-', color='k', capsize=4, label='mean +- std over seeds')
+    Ns, mean, std, count = size_series(r9)
+    ax.errorbar(Ns, mean, yerr=std, fmt='o-', color='k', capsize=4, label='walled box: mean +- std over seeds')
     for n, m, c in zip(Ns, mean, count):
         ax.annotate(f'{c}', (n, m), textcoords='offset points', xytext=(6, 6), fontsize=8)
+    # The periodic cells (run.sh fig9p), when the study has them.
+    rp = [r for r in rows(results, 'fig9_periodic.csv') if not math.isnan(num(r, 'K_star'))]
+    if rp:
+        for r in rp:
+            ax.plot(num(r, 'N'), num(r, 'K_star'), '.', color='tab:cyan')
+        Np, mp, sp, cp = size_series(rp)
+        ax.errorbar(Np, mp, yerr=sp, fmt='s--', color='tab:blue', capsize=4, label='periodic cell: mean +- std')
+        for n, m, c in zip(Np, mp, cp):
+            ax.annotate(f'{c}', (n, m), textcoords='offset points', xytext=(6, -12), fontsize=8, color='tab:blue')
     ax.set_xscale('log')
     ax.set_xlabel('number of spheres N')
     ax.set_ylabel('K* (mean of x, y, z)')
