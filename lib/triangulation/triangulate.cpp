@@ -294,7 +294,6 @@ std::optional<PoreMesh> triangulate_with_translates(const particles::Packing& pa
         }
   Regular rt;
   rt.insert(points.begin(), points.end());
-  const auto n_spheres = static_cast<std::int64_t>(s.n());
   // The smallest sphere of a cell and its offset; the class key.
   auto key_of = [&](Regular::Cell_handle c, std::array<std::int32_t, 3>& base) {
     int m = 0;
@@ -313,7 +312,6 @@ std::optional<PoreMesh> triangulate_with_translates(const particles::Packing& pa
     std::sort(k.begin(), k.end());
     return k;
   };
-  (void)n_spheres;
   std::unordered_map<CellKey, CellIndex, CellKeyHash> kept;
   std::vector<Regular::Cell_handle> cells;
   for (auto c = rt.finite_cells_begin(); c != rt.finite_cells_end(); ++c) {
@@ -333,6 +331,7 @@ std::optional<PoreMesh> triangulate_with_translates(const particles::Packing& pa
   mesh.neighbour_shift.resize(n);
   std::unordered_map<std::uint64_t, std::int32_t> image_of;
   std::vector<char> is_vertex(s.n(), 0);
+  const Real r_max = *std::max_element(s.radius.begin(), s.radius.end());
   for (std::size_t k = 0; k < n; ++k) {
     const auto c = cells[k];
     // The orthosphere must stay clear of the spheres the margin left out.
@@ -349,7 +348,6 @@ std::optional<PoreMesh> triangulate_with_translates(const particles::Packing& pa
       rhs[i - 1] = (p - p0).squaredNorm() - wi + w0;
     }
     const Vec3 centre = p0 + A.fullPivLu().solve(rhs);
-    const Real r_max = *std::max_element(s.radius.begin(), s.radius.end());
     const Real reach2 = std::max((centre - p0).squaredNorm() - w0, 0.0) + r_max * r_max;
     const Real clearance = std::min((centre - (lo - Vec3::Constant(margin))).minCoeff(),
                                     ((hi + Vec3::Constant(margin)) - centre).minCoeff());
