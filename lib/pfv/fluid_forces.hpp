@@ -48,6 +48,10 @@ struct FluidForceOperator {
   std::size_t n_spheres() const { return first.empty() ? 0 : first.size() - 1; }
 };
 
+/// The force per unit pressure drop on each sphere of a throat's facet (the operator's
+/// coefficients): (A_k + A_f S_k / S_t) n, or A_k n without the viscous part.
+std::array<Vec3, 3> throat_force_coefficients(const ThroatShares& share, const FluidForceParams& params = {});
+
 /// Builds the operator from the throats' shares (compute_pore_geometry's `shares`).
 FluidForceOperator build_force_operator(const PoreMesh& mesh, const PoreGeometry& geometry,
                                         std::span<const ThroatShares> shares, std::size_t n_spheres,

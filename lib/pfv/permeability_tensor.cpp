@@ -278,6 +278,25 @@ PeriodicFlow solve_periodic(const PoreMesh& mesh, const PoreGeometry& geometry, 
   return out;
 }
 
+std::vector<Vec3> periodic_fluid_forces(const PoreMesh& mesh, const PoreGeometry& geometry,
+                                        std::span<const ThroatShares> shares, const PeriodicFlow& flow, int b,
+                                        Real pressure_drop, std::size_t n_spheres, const FluidForceParams& params) {
+  if (shares.size() != geometry.throats.size())
+    throw RunError(fmt::format("periodic fluid forces: {} throat shares for {} throats", shares.size(), geometry.throats.size()));
+  const auto& p = flow.cell_pressure[static_cast<std::size_t>(b)];
+  std::vector<Vec3> force(n_spheres, Vec3::Zero());
+  for (std::size_t t = 0; t < shares.size(); ++t) {
+    const Throat& th = geometry.throats[t];
+    // cell_b's translate next to cell_a is shifted by s edges: its pressure is p_b - dp s_b.
+    const Real drop = p[static_cast<std::size_t>(th.cell_a)] - p[static_cast<std::size_t>(th.cell_b)] +
+                      pressure_drop * shift_of(mesh, th.cell_a, th.cell_b)[b];
+    const std::array<Vec3, 3> c = throat_force_coefficients(shares[t], params);
+    for (int m = 0; m < shares[t].n_spheres; ++m)
+      force[static_cast<std::size_t>(shares[t].sphere[static_cast<std::size_t>(m)])] += drop * c[static_cast<std::size_t>(m)];
+  }
+  return force;
+}
+
 Eigen::Matrix3d periodic_permeability(const PeriodicFlow& flow, const Box& box, Real viscosity, Real pressure_drop) {
   const Vec3 edge = box.size();
   Eigen::Matrix3d K;

@@ -13,12 +13,14 @@
 
 #include "core/timer.hpp"
 #include "linalg/spd_solver.hpp"
+#include "pfv/fluid_forces.hpp"
 #include "pfv/pore_flow.hpp"
 #include "pfv/pore_geometry.hpp"
 
 #include <Eigen/Core>
 
 #include <array>
+#include <span>
 
 namespace p2f::pfv {
 
@@ -66,6 +68,14 @@ struct PeriodicFlow {
 /// (its cells cannot be placed consistently) and when the solver fails.
 PeriodicFlow solve_periodic(const triangulation::PoreMesh& mesh, const PoreGeometry& geometry,
                             Real pressure_drop, const linalg::SolverParams& solver);
+
+/// The fluid force on every sphere [N] under the mean gradient along `b` (the pressure drop of
+/// each throat, p_a minus the pressure of cell_b's translate, times its facet's coefficients:
+/// fluid_forces.hpp). Their sum balances the driving force exactly: dp / L_b x the cell volume
+/// along b (the facets tile the cell, and those crossing a face carry the jump dp).
+std::vector<Vec3> periodic_fluid_forces(const triangulation::PoreMesh& mesh, const PoreGeometry& geometry,
+                                        std::span<const ThroatShares> shares, const PeriodicFlow& flow, int b,
+                                        Real pressure_drop, std::size_t n_spheres, const FluidForceParams& params = {});
 
 /// K from the periodic solution: K_ab = mu L Q_a(b) / (A dp).
 Eigen::Matrix3d periodic_permeability(const PeriodicFlow& flow, const Box& box, Real viscosity, Real pressure_drop);

@@ -204,6 +204,33 @@ TEST_CASE("periodic: a random packing's tensor is symmetric, positive definite a
   CHECK((rotated - expected).cwiseAbs().maxCoeff() < 1e-10 * K.cwiseAbs().maxCoeff());
 }
 
+TEST_CASE("periodic: the fluid forces on the grains balance the mean gradient times the cell volume", "[pfv][periodic]") {
+  // Momentum balance of the periodic cell: with no walls, the grains carry the whole driving
+  // force, dp / L_b x V along b and nothing across (the facets tile the cell; those crossing a
+  // face carry the jump dp). Exact for the discrete operator: 1e-10 of the driving force
+  // (round-off of sums over ~10^4 throats whose drops partly cancel).
+  const particles::Packing p = random_periodic(1000, 5);
+  const triangulation::PoreMesh mesh = triangulation::triangulate(p);
+  std::vector<ThroatShares> shares;
+  const PoreGeometry g = compute_pore_geometry(mesh, p.spheres, FlowParams{}, &shares);
+  const Real dp = 3.0;
+  const PeriodicFlow flow = solve_periodic(mesh, g, dp, linalg::SolverParams{});
+  const Vec3 edge = mesh.box.size();
+  for (int b = 0; b < 3; ++b) {
+    const std::vector<Vec3> f = periodic_fluid_forces(mesh, g, shares, flow, b, dp, p.spheres.n());
+    Vec3 total = Vec3::Zero();
+    for (const Vec3& x : f) total += x;
+    const Vec3 driving = dp / edge[b] * mesh.box.volume() * Vec3::Unit(b);
+    INFO("direction " << b << ": sum of forces " << total.transpose() << ", driving " << driving.transpose());
+    CHECK((total - driving).norm() < 1e-10 * driving.norm());
+    // Without the viscous part the grains carry only the pressure on their discs: less.
+    const std::vector<Vec3> fp = periodic_fluid_forces(mesh, g, shares, flow, b, dp, p.spheres.n(), FluidForceParams{false});
+    Vec3 pressure_only = Vec3::Zero();
+    for (const Vec3& x : fp) pressure_only += x;
+    CHECK(pressure_only[b] < total[b]);
+  }
+}
+
 TEST_CASE("periodic: the walled box's tensor is the diagonal of three permeameters", "[pfv][periodic]") {
   const PermeabilityReport r = tensor_of(array(fcc, 3, 0.3, false, 0.25));
   REQUIRE(r.tensor);
