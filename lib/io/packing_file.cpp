@@ -52,6 +52,7 @@ void write_spheres(hid_t file, const detail::PackingArrays& a) {
   detail::write_int64s(file, "/spheres/id", a.id.data(), {n}, "1");
   detail::write_doubles(file, "/spheres/position", a.position.data(), {n, 3}, "m");
   detail::write_doubles(file, "/spheres/radius", a.radius.data(), {n}, "m");
+  if (!a.image.empty()) detail::write_int64s(file, "/spheres/image", a.image.data(), {n, 3}, "1");
 }
 
 void write_psd_and_porosity(hid_t file, const particles::Packing& packing) {
@@ -98,6 +99,11 @@ detail::PackingArrays read_arrays(hid_t file, const std::string& path) {
   a.position = detail::read_doubles(file, "/spheres/position");
   a.radius = detail::read_doubles(file, "/spheres/radius");
   a.id = detail::read_int64s(file, "/spheres/id");
+  if (detail::object_kind(file, "/spheres/image") != ObjectKind::none) {  // a periodic run's image counters
+    const DatasetInfo info = require_dataset(file, path, "/spheres/image", H5T_INTEGER);
+    require_shape(path, "/spheres/image", info, Shape{pos.shape[0], 3}, like);
+    a.image = detail::read_int64s(file, "/spheres/image");
+  }
   if (detail::object_kind(file, "/box/periodic") != ObjectKind::none) {  // absent before periodic cells
     require_shape(path, "/box/periodic", require_dataset(file, path, "/box/periodic", H5T_INTEGER), {3}, "");
     a.periodic = detail::read_int64s(file, "/box/periodic");

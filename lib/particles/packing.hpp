@@ -5,6 +5,7 @@
 #include "particles/particle_set.hpp"
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct Packing {
   /// Periodic axes: along a periodic axis the box is one period of an infinite sample, spheres
   /// crossing its faces come back on the other side and there is no wall.
   std::array<bool, 3> periodic{};
+  /// Per sphere, when known (a packing written by a periodic DEM run): the number of cell edges
+  /// it was moved by along x, y, z when wrapped into the cell during that run (a later run counts
+  /// from 0 again); unwrapped = position + image x edge. Empty otherwise.
+  std::vector<std::array<std::int32_t, 3>> image;
 
   bool any_periodic() const { return periodic[0] || periodic[1] || periodic[2]; }
   bool all_periodic() const { return periodic[0] && periodic[1] && periodic[2]; }

@@ -29,6 +29,13 @@ void check_box(const PackingArrays& a, const std::string& file) {
       throw input_error({file}, item("/box/hi", d), fmt::format("{}", a.hi[d]),
                         fmt::format("the box edge along {} must be finite", axis[d]));
   }
+  if (!a.image.empty() && a.image.size() != 3 * a.n())
+    throw input_error({file}, "/spheres/image", fmt::format("{} values", a.image.size()),
+                      fmt::format("must have shape (N, 3) with N = {} spheres", a.n()));
+  for (std::size_t k = 0; k < a.image.size(); ++k)
+    if (a.image[k] < -(1 << 30) || a.image[k] > (1 << 30))
+      throw input_error({file}, fmt::format("/spheres/image[{}][{}]", k / 3, k % 3), std::to_string(a.image[k]),
+                        "must be an image counter in [-2^30, 2^30]");
   if (a.periodic.size() != 3)
     throw input_error({file}, "/box/periodic", fmt::format("shape ({})", a.periodic.size()), "must have shape (3)");
   for (std::size_t d = 0; d < 3; ++d)
@@ -75,6 +82,12 @@ PackingArrays to_arrays(const particles::Packing& packing) {
   a.radius = s.radius;
   a.id = s.id;
   for (std::size_t d = 0; d < 3; ++d) a.periodic[d] = packing.periodic[d] ? 1 : 0;
+  if (!packing.image.empty()) {
+    if (packing.image.size() != s.n())
+      throw RunError(fmt::format("packing arrays out of step: {} image counters for {} spheres", packing.image.size(), s.n()));
+    a.image.reserve(3 * s.n());
+    for (const auto& k : packing.image) a.image.insert(a.image.end(), k.begin(), k.end());
+  }
   return a;
 }
 
@@ -96,6 +109,9 @@ particles::Packing from_arrays(const PackingArrays& a) {
   packing.box.lo = Vec3(a.lo[0], a.lo[1], a.lo[2]);
   packing.box.hi = Vec3(a.hi[0], a.hi[1], a.hi[2]);
   for (std::size_t d = 0; d < 3; ++d) packing.periodic[d] = a.periodic[d] != 0;
+  for (std::size_t i = 0; 3 * i + 2 < a.image.size(); ++i)
+    packing.image.push_back({static_cast<std::int32_t>(a.image[3 * i]), static_cast<std::int32_t>(a.image[3 * i + 1]),
+                             static_cast<std::int32_t>(a.image[3 * i + 2])});
   for (std::size_t i = 0; i < a.n(); ++i)
     packing.spheres.add(Vec3(a.position[3 * i], a.position[3 * i + 1], a.position[3 * i + 2]),
                         a.radius[i], 0.0, a.id[i]);

@@ -18,6 +18,7 @@ struct PackingArrays {
   std::vector<double> radius;          ///< /spheres/radius (N) [m].
   std::vector<std::int64_t> id;        ///< /spheres/id (N).
   std::vector<std::int64_t> periodic{0, 0, 0};  ///< /box/periodic (3): 1 along a periodic axis.
+  std::vector<std::int64_t> image;     ///< /spheres/image (N, 3) when known, else empty.
 
   /// Number of spheres N.
   std::size_t n() const { return id.size(); }

@@ -135,6 +135,12 @@ TEST_CASE("io: a periodic packing keeps its periodic axes in text and HDF5 files
   CHECK(io::read_packing_any(dir.file("p.txt")).periodic == p.periodic);
   io::write_packing(dir.file("p.h5"), p, io::FileMetadata{});
   CHECK(io::read_packing(dir.file("p.h5")).periodic == p.periodic);
+  // Image counters (a periodic DEM run's) travel in HDF5.
+  particles::Packing wrapped = p;
+  wrapped.image = {{1, 0, -2}, {0, 3, 0}};
+  io::write_packing(dir.file("i.h5"), wrapped, io::FileMetadata{});
+  CHECK(io::read_packing(dir.file("i.h5")).image == wrapped.image);
+  CHECK(io::read_packing(dir.file("p.h5")).image.empty());
   // Walled files say nothing and read as walled.
   particles::Packing w = p;
   w.periodic = {};
