@@ -49,8 +49,29 @@ struct FluidForceOperator {
 };
 
 /// The force per unit pressure drop on each sphere of a throat's facet (the operator's
-/// coefficients): (A_k + A_f S_k / S_t) n, or A_k n without the viscous part.
-std::array<Vec3, 3> throat_force_coefficients(const ThroatShares& share, const FluidForceParams& params = {});
+/// coefficients): (A_k + A_f S_k / S_t) n, or A_k n without the viscous part. Inline: the
+/// operator's build inlines it, so its rounding is what it was before it was shared.
+inline std::array<Vec3, 3> throat_force_coefficients(const ThroatShares& s, const FluidForceParams& params = {}) {
+  const Real area = s.area_vector.norm();
+  const Vec3 n = area > 0 ? Vec3(s.area_vector / area) : Vec3::Zero();
+  Real discs = 0, wetted = 0;
+  for (int m = 0; m < s.n_spheres; ++m) {
+    discs += s.disc[static_cast<std::size_t>(m)];
+    wetted += s.wetted[static_cast<std::size_t>(m)];
+  }
+  // The facet area not covered by discs (negative where discs overlap): its pressure drop is
+  // the throat's viscous drag, shared by wetted surface. Without the viscous part it is left
+  // out (the forces then no longer balance the walls exactly).
+  const Real rest = area - discs;
+  std::array<Vec3, 3> c{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  for (int m = 0; m < s.n_spheres; ++m) {
+    const auto mm = static_cast<std::size_t>(m);
+    const Real share = wetted > 0 ? s.wetted[mm] / wetted : 1.0 / s.n_spheres;
+    const Real a = s.disc[mm] + (params.viscous ? rest * share : 0.0);
+    c[mm] = a * n;
+  }
+  return c;
+}
 
 /// Builds the operator from the throats' shares (compute_pore_geometry's `shares`).
 FluidForceOperator build_force_operator(const PoreMesh& mesh, const PoreGeometry& geometry,
