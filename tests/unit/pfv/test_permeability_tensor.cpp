@@ -270,9 +270,12 @@ TEST_CASE("periodic: the mesh by translates equals CGAL's periodic mesh, and tak
   // magnitudes: round-off eps x 10^3 / 1e-2 ~ 2e-11 bounds the asymmetry (measured 2.3e-12).
   CHECK(r.tensor->asymmetry < 2e-11);
   CHECK(r.tensor->eigenvalues.minCoeff() > 0);
+  // The stretched cell's pressures reach ~dp x 20 cells, so each flux difference rounds at
+  // ~20 eps of itself and the pores' summed imbalance sits near 1e-12 (4.7e-13 in the Release
+  // build, 1.4e-12 in the sanitizer build, after the refinement step): 1e-11 bounds it.
   for (const auto& ax : r.axes) {
     INFO("mass balance along " << ax.axis << ": " << ax.mass_balance);
-    CHECK(ax.mass_balance < 1e-12);
+    CHECK(ax.mass_balance < 1e-11);
   }
   // Stretched, the medium is anisotropic: K_zz differs from the mean of K_xx and K_yy.
   CHECK(std::abs(r.tensor->K(2, 2) / (0.5 * (r.tensor->K(0, 0) + r.tensor->K(1, 1))) - 1) > 0.05);
