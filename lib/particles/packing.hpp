@@ -35,7 +35,7 @@ struct Packing {
   /// Per sphere, when known (a packing written by a periodic DEM run): the number of cell edges
   /// it was moved by along x, y, z when wrapped into the cell during that run (a later run counts
   /// from 0 again); unwrapped = position + image x edge. Empty otherwise.
-  std::vector<std::array<std::int32_t, 3>> image;
+  std::vector<std::array<std::int32_t, 3>> image{};
 
   bool any_periodic() const { return periodic[0] || periodic[1] || periodic[2]; }
   bool all_periodic() const { return periodic[0] && periodic[1] && periodic[2]; }
