@@ -47,6 +47,14 @@ struct PeriodicCell {
       if (period[a] > 0.0) d[a] -= period[a] * std::nearbyint(d[a] / period[a]);
     return d;
   }
+  /// Per sphere (x, y, z) image counters, as a packing keeps them; empty without a periodic axis.
+  std::vector<std::array<std::int32_t, 3>> image_counters() const {
+    std::vector<std::array<std::int32_t, 3>> out;
+    if (!any()) return out;
+    out.reserve(image_x.size());
+    for (std::size_t i = 0; i < image_x.size(); ++i) out.push_back({image_x[i], image_y[i], image_z[i]});
+    return out;
+  }
   /// Sphere i's unwrapped centre.
   Vec3 unwrapped(std::size_t i, const Vec3& position) const {
     if (image_x.empty()) return position;

@@ -101,9 +101,7 @@ particles::Packing rescaled(const dem::DemEngine& e, const particles::Packing& c
   const particles::ParticleSet& sp = e.particles();
   for (std::size_t i = 0; i < sp.n(); ++i)
     p.spheres.add(box.lo + s * (sp.position[i] - box.lo), s * sp.radius[i], 0.0, sp.id[i]);
-  if (e.cell().any())
-    for (std::size_t i = 0; i < sp.n(); ++i)
-      p.image.push_back({e.cell().image_x[i], e.cell().image_y[i], e.cell().image_z[i]});
+  p.image = e.cell().image_counters();
   return p;
 }
 

@@ -17,10 +17,7 @@ particles::Packing Sample::current() const {
   particles::Packing p = packing;
   p.box = engine->walls().box;
   p.spheres = engine->particles();
-  p.image.clear();
-  if (engine->cell().any())
-    for (std::size_t i = 0; i < p.spheres.n(); ++i)
-      p.image.push_back({engine->cell().image_x[i], engine->cell().image_y[i], engine->cell().image_z[i]});
+  p.image = engine->cell().image_counters();
   return p;
 }
 
