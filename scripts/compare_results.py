@@ -51,8 +51,14 @@ def compare_json(a, b, path, out):
         out.append(f"{path}: {a!r} vs {b!r}")
 
 
+def as_text(v):
+    """A string attribute or dataset value as str, whether HDF5 stored it with a fixed length
+    (h5py gives bytes; what pore2field writes since 2026-12) or a variable one (str; before)."""
+    return v.decode() if isinstance(v, (bytes, np.bytes_)) else v
+
+
 def attrs_of(obj):
-    return {k: obj.attrs[k] for k in obj.attrs if not volatile(k)}
+    return {k: as_text(obj.attrs[k]) for k in obj.attrs if not volatile(k)}
 
 
 def same_value(x, y):
@@ -101,7 +107,7 @@ def compare_h5(fa, fb, rel, out):
             if isinstance(x, h5py.Dataset) and isinstance(y, h5py.Dataset):
                 if n.endswith("resolved_config") and settings_added(x[()], y[()], f"{rel}:/{n}"):
                     continue
-                if not same_value(x[()], y[()]):
+                if not same_value(as_text(x[()]), as_text(y[()])):
                     out.append(f"{rel}:/{n}: data differ (shape {x.shape} vs {y.shape})")
 
 

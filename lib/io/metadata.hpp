@@ -9,7 +9,7 @@ namespace p2f::io {
 
 /// Stored under `/metadata` of every HDF5 file pore2field writes: string attributes `kind`,
 /// `version`, `git_commit`, `command_line`, `date`, `host` and the scalar string dataset
-/// `resolved_config`. Strings are stored as variable-length UTF-8 and read back byte for byte
+/// `resolved_config`. Strings are stored as fixed-length UTF-8 and read back byte for byte
 /// (they must not contain NUL characters).
 struct FileMetadata {
   Provenance provenance;      ///< version, commit, command line, date, host.

@@ -2,7 +2,8 @@
 /// \file Packing files: HDF5 (with a ParaView .xdmf beside it) and `x y z r` text.
 ///
 /// HDF5 layout (lengths in m; every dataset has a string attribute `units`, "1" when
-/// dimensionless; float64 little-endian, int64 little-endian, variable-length UTF-8 strings):
+/// dimensionless; float64 little-endian, int64 little-endian, fixed-length UTF-8 strings;
+/// HDF5 1.10 format, arrays in Fletcher-32 checksummed chunks):
 ///   /box/lo, /box/hi            (3) float64 [m]
 ///   /spheres/id                 (N) int64 [1]
 ///   /spheres/position           (N,3) float64 [m]

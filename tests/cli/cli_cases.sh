@@ -207,6 +207,56 @@ YAML
     contains "--restart"
     run_p2f 2 run --restart out/injection_packing.h5
     contains "injection_packing.h5"; contains "pore2field-checkpoint" ;;
+  mutated_files_refused)
+    # Random byte changes (1-8 bytes, or the file cut short) of every kind of file pore2field
+    # reads: each mutant ends in exit 0 (the change missed what is read) or a clear error (2),
+    # never a crash; a restart may also end in a run-time error (1) when the damaged state runs.
+    # The HDF5 files carry checksums on their metadata and data, so a damaged byte there is an
+    # error; variable-length strings (whose heap has no checksum) are neither written nor read.
+    small_case
+    run_p2f 0 pack small.yaml
+    sed -e 's/^\(  n:\) *[0-9]*/\1 300/' -e 's/^\(  directory:\).*/\1 out/' \
+        -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.47/' -e 's/^\(    duration:\).*/\1 1 ms/' \
+        -e 's/^output:/output:\n  checkpoint_interval: 300/' "$src"/config/injection.yaml > inj.yaml
+    run_p2f 0 run inj.yaml
+    mutate() { /usr/bin/python3 "$src/tests/cli/mutate_files.py" --timeout 120 "$@" || fail "a mutant crashed (above)"; }
+    mutate --seed 1 --count 200 --file out/small_packing.h5 -- "$bin" perm {}
+    mutate --seed 2 --count 100 --file out/small_packing.h5 -- "$bin" info {}
+    mutate --seed 3 --count 100 --file out/injection.h5 -- "$bin" info {}
+    mutate --seed 4 --count 100 --expect "0 1 2" --file out/injection_checkpoint.h5 -- "$bin" run --restart {}
+    mutate --seed 5 --count 100 --file out/small_packing.txt -- "$bin" perm {}
+    mutate --seed 6 --count 100 --file small.yaml -- "$bin" validate {}
+    mutate --seed 7 --count 100 --file inj.yaml -- "$bin" validate --resolved {} ;;
+  upgrade_old_hdf5)
+    # A packing as pore2field wrote it before 2026-12 (variable-length strings: what h5py writes
+    # for a Python str) is refused with the way out; scripts/upgrade_h5.py rewrites it and the
+    # permeability is then bit for bit that of the current file.
+    small_case
+    run_p2f 0 pack small.yaml
+    run_p2f 0 perm out/small_packing.h5 --json
+    grep '"K"' <<<"$out" > k_current.txt
+    cp out/small_packing.h5 old.h5
+    /usr/bin/python3 - old.h5 <<'PY' || fail "could not write the old-style file"
+import sys, h5py
+def old_style(obj):
+    for k in list(obj.attrs):
+        v = obj.attrs[k]
+        if isinstance(v, bytes):
+            del obj.attrs[k]
+            obj.attrs[k] = v.decode()  # a Python str: a variable-length string
+with h5py.File(sys.argv[1], "r+") as f:
+    old_style(f)
+    f.visititems(lambda name, obj: old_style(obj))
+PY
+    run_p2f 2 perm old.h5
+    contains "old.h5"; contains "variable-length string"; contains "scripts/upgrade_h5.py"
+    /usr/bin/python3 "$src/scripts/upgrade_h5.py" old.h5 > up.txt || fail "upgrade failed: $(cat up.txt)"
+    grep -qF "old.h5: upgraded" up.txt || fail "upgrade said: $(cat up.txt)"
+    [ -s old.h5.bak ] || fail "the upgrade kept no copy of the old file"
+    run_p2f 0 perm old.h5 --json
+    grep '"K"' <<<"$out" | cmp - k_current.txt || fail "K after the upgrade differs: $out"
+    /usr/bin/python3 "$src/scripts/upgrade_h5.py" old.h5 > up.txt
+    grep -qF "old.h5: already current" up.txt || fail "a second upgrade said: $(cat up.txt)" ;;
   info_describes_packing)
     small_case
     run_p2f 0 pack small.yaml -o p.h5

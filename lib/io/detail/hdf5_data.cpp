@@ -1,7 +1,10 @@
 #include "io/detail/hdf5_data.hpp"
 
+#include "core/memory.hpp"
+
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cassert>
 #include <cstring>
 #include <functional>
@@ -10,6 +13,10 @@
 namespace p2f::io::detail {
 
 namespace {
+
+/// The longest string read from a file: far above any that pore2field writes (a resolved
+/// configuration is a few kB), far below what a damaged size field can claim.
+constexpr std::size_t kMaxStringBytes = std::size_t{16} << 20;
 
 /// Reads into a buffer with the given memory type (H5Aread or H5Dread behind it).
 using ReadFn = std::function<herr_t(hid_t mem_type, void* buffer)>;
@@ -21,24 +28,25 @@ Handle string_type(std::size_t size, H5T_cset_t cset = H5T_CSET_UTF8) {
   return type;
 }
 
-/// Reads one string value whose file type is `file_type` (variable or fixed length). The memory
-/// type takes the file's character set: the bytes are the same, and HDF5 1.10 finds no
-/// conversion between variable-length strings of different sets unless an earlier read in the
-/// process happened to cache one (so an ASCII attribute could fail or not depending on what
-/// was read before).
+/// Reads one fixed-length string value whose file type is `file_type`. The memory type takes
+/// the file's character set (the bytes are the same). A variable-length string is refused: its
+/// bytes live in the file's global heap, which has no checksum, and HDF5 1.10 reads a damaged
+/// heap entry with a crash instead of an error (seen with byte-mutated packings).
 std::string read_string_value(hid_t file_type, const ReadFn& read, std::string_view what) {
   const H5T_cset_t cset = H5Tget_cset(file_type);
   if (cset < 0) check(-1, what);
-  if (H5Tis_variable_str(file_type) > 0) {
-    Handle mem = string_type(H5T_VARIABLE, cset);
-    char* text = nullptr;
-    check(read(mem.get(), static_cast<void*>(&text)), what);
-    std::string value = text ? text : "";
-    H5free_memory(text);
-    return value;
-  }
+  const htri_t variable = H5Tis_variable_str(file_type);
+  if (variable < 0) check(-1, what);
+  if (variable > 0)
+    throw Hdf5Error(fmt::format(
+        "{}: a variable-length string, which pore2field does not read (a damaged one can "
+        "crash the HDF5 library; pore2field writes fixed-length strings since 2026-12; "
+        "scripts/upgrade_h5.py rewrites an older file)",
+        what));
   const std::size_t size = H5Tget_size(file_type);
-  if (size == 0) check(-1, what);
+  if (size == 0 || size > kMaxStringBytes)
+    throw Hdf5Error(fmt::format("{}: a string of {} bytes (at most {} are read)", what, size,
+                                kMaxStringBytes));
   Handle mem = string_type(size, cset);
   check(H5Tset_strpad(mem.get(), H5T_STR_NULLPAD), "H5Tset_strpad");
   std::string buffer(size, '\0');
@@ -47,8 +55,45 @@ std::string read_string_value(hid_t file_type, const ReadFn& read, std::string_v
   return buffer;
 }
 
+/// A fixed-length UTF-8 string type holding `value` exactly (HDF5 needs at least one byte).
+Handle fixed_string_type(std::string_view value) {
+  Handle type = string_type(std::max<std::size_t>(value.size(), 1));
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), "H5Tset_strpad");
+  return type;
+}
+
+/// The path of an open object ("/spheres/radius"), or "?" when HDF5 cannot tell.
+std::string object_name(hid_t obj) {
+  const ssize_t len = H5Iget_name(obj, nullptr, 0);
+  if (len <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return "?";
+  }
+  std::string name(static_cast<std::size_t>(len) + 1, '\0');
+  H5Iget_name(obj, name.data(), name.size());
+  name.resize(static_cast<std::size_t>(len));
+  return name;
+}
+
 /// Number of elements of a dataspace, or -1 on failure.
 hssize_t n_points(hid_t space) { return H5Sget_simple_extent_npoints(space); }
+
+/// Dataset creation properties: a non-empty array is stored in chunks with the Fletcher-32
+/// checksum filter, so a damaged byte of its data is an error on read, not a wrong number.
+/// Chunks hold whole rows and at most about 4 MiB.
+Handle checksummed_layout(const Shape& shape, std::size_t element_bytes) {
+  Handle dcpl = own(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate(dataset create)");
+  hsize_t n = 1;
+  for (hsize_t d : shape) n *= d;
+  if (shape.empty() || n == 0) return dcpl;
+  Shape chunk = shape;
+  const hsize_t row = n / shape[0];
+  const hsize_t max_rows = std::max<hsize_t>(1, (hsize_t{4} << 20) / (row * element_bytes));
+  chunk[0] = std::min(shape[0], max_rows);
+  check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "H5Pset_chunk");
+  check(H5Pset_fletcher32(dcpl.get()), "H5Pset_fletcher32");
+  return dcpl;
+}
 
 void write_dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type,
                    const void* data, const Shape& shape, std::string_view units) {
@@ -56,13 +101,45 @@ void write_dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t me
                      ? own(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate")
                      : own(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
                            H5Sclose, fmt::format("dataspace {} of '{}'", shape_str(shape), name));
+  Handle dcpl = checksummed_layout(shape, H5Tget_size(file_type));
   Handle dataset = own(H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                                  H5P_DEFAULT, H5P_DEFAULT),
+                                  dcpl.get(), H5P_DEFAULT),
                        H5Dclose, fmt::format("cannot create dataset '{}'", name));
   if (n_points(space.get()) > 0)
     check(H5Dwrite(dataset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
           fmt::format("cannot write dataset '{}'", name));
   set_string_attribute(dataset.get(), "units", units);
+}
+
+/// Refuses to read `n` elements of `bytes_each` from `dataset` when the file cannot hold them
+/// (a damaged shape declares more than the dataset stores) or this machine cannot (more than
+/// its physical memory): the error names the size, before anything is allocated.
+void check_readable_size(hid_t dataset, const std::string& name, std::uint64_t n,
+                         std::size_t bytes_each) {
+  const long double bytes = static_cast<long double>(n) * static_cast<long double>(bytes_each);
+  const long double stored = static_cast<long double>(H5Dget_storage_size(dataset));
+  // A checksummed chunk stores 4 bytes more than its data; a dataset HDF5 compresses (none that
+  // pore2field writes) could store less, so the rule applies to unfiltered and Fletcher-32 ones.
+  Handle dcpl = own(H5Dget_create_plist(dataset), H5Pclose, "H5Dget_create_plist");
+  const int n_filters = H5Pget_nfilters(dcpl.get());
+  bool compressed = false;
+  for (int i = 0; i < n_filters; ++i) {
+    unsigned flags = 0;
+    std::size_t n_values = 0;
+    const H5Z_filter_t f = H5Pget_filter2(dcpl.get(), static_cast<unsigned>(i), &flags,
+                                          &n_values, nullptr, 0, nullptr, nullptr);
+    if (f != H5Z_FILTER_FLETCHER32) compressed = true;
+  }
+  if (!compressed && bytes > stored)
+    throw Hdf5Error(fmt::format("dataset '{}' declares {} elements ({:.0Lf} bytes) but the file "
+                                "stores {:.0Lf} bytes of it (a damaged file)",
+                                name, n, bytes, stored));
+  const long double memory = static_cast<long double>(physical_memory_bytes());
+  if (memory > 0 && bytes > memory)
+    throw Hdf5Error(fmt::format("dataset '{}' has {} elements ({:.3g} GB), more than this "
+                                "machine's memory ({:.3g} GB)",
+                                name, n, static_cast<double>(bytes) / 1e9,
+                                static_cast<double>(memory) / 1e9));
 }
 
 template <class T>
@@ -71,8 +148,7 @@ std::vector<T> read_numbers(hid_t loc, const std::string& name, hid_t mem_type) 
   Handle space = own(H5Dget_space(dataset.get()), H5Sclose, "H5Dget_space");
   const hssize_t n = n_points(space.get());
   if (n < 0) check(-1, fmt::format("cannot read the shape of '{}'", name));
-  if (static_cast<std::uint64_t>(n) > std::numeric_limits<std::size_t>::max() / sizeof(T))
-    throw Hdf5Error(fmt::format("dataset '{}' is too large ({} elements)", name, n));
+  check_readable_size(dataset.get(), name, static_cast<std::uint64_t>(n), sizeof(T));
   std::vector<T> values(static_cast<std::size_t>(n));
   if (n > 0)
     check(H5Dread(dataset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
@@ -82,10 +158,9 @@ std::vector<T> read_numbers(hid_t loc, const std::string& name, hid_t mem_type) 
 
 /// Opens the attribute `name` of `obj` when it exists and holds exactly one element.
 Handle open_scalar_attribute(hid_t obj, const std::string& name, Handle& type) {
-  if (H5Aexists(obj, name.c_str()) <= 0) {
-    H5Eclear2(H5E_DEFAULT);
-    return {};
-  }
+  const htri_t exists = H5Aexists(obj, name.c_str());
+  if (exists < 0) check(-1, fmt::format("cannot look up attribute '{}' of '{}'", name, object_name(obj)));
+  if (exists == 0) return {};
   Handle attr = own(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose,
                     fmt::format("cannot open attribute '{}'", name));
   Handle space = own(H5Aget_space(attr.get()), H5Sclose, "H5Aget_space");
@@ -144,14 +219,14 @@ void write_int64s(hid_t loc, const std::string& name, const std::int64_t* data,
 }
 
 void write_string_dataset(hid_t loc, const std::string& name, std::string_view value) {
-  Handle type = string_type(H5T_VARIABLE);
+  Handle type = fixed_string_type(value);
   Handle space = own(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
   Handle dataset = own(H5Dcreate2(loc, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
                                   H5P_DEFAULT, H5P_DEFAULT),
                        H5Dclose, fmt::format("cannot create dataset '{}'", name));
-  const std::string copy(value);
-  const char* text = copy.c_str();
-  check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &text),
+  std::string bytes(value);
+  bytes.resize(std::max<std::size_t>(bytes.size(), 1), '\0');
+  check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()),
         fmt::format("cannot write dataset '{}'", name));
 }
 
@@ -177,14 +252,15 @@ std::string read_string_dataset(hid_t loc, const std::string& name) {
 }
 
 void set_string_attribute(hid_t obj, const std::string& name, std::string_view value) {
-  Handle type = string_type(H5T_VARIABLE);
+  Handle type = fixed_string_type(value);
   Handle space = own(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate");
   Handle attr = own(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
                                H5P_DEFAULT),
                     H5Aclose, fmt::format("cannot create attribute '{}'", name));
-  const std::string copy(value);
-  const char* text = copy.c_str();
-  check(H5Awrite(attr.get(), type.get(), &text), fmt::format("cannot write attribute '{}'", name));
+  std::string bytes(value);
+  bytes.resize(std::max<std::size_t>(bytes.size(), 1), '\0');
+  check(H5Awrite(attr.get(), type.get(), bytes.data()),
+        fmt::format("cannot write attribute '{}'", name));
 }
 
 void set_double_attribute(hid_t obj, const std::string& name, double value) {
@@ -202,7 +278,7 @@ std::optional<std::string> string_attribute(hid_t obj, const std::string& name) 
   const hid_t id = attr.get();
   return read_string_value(
       type.get(), [id](hid_t mem, void* buffer) { return H5Aread(id, mem, buffer); },
-      fmt::format("cannot read attribute '{}'", name));
+      fmt::format("cannot read attribute '{}' of '{}'", name, object_name(obj)));
 }
 
 std::optional<double> double_attribute(hid_t obj, const std::string& name) {

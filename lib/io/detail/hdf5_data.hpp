@@ -2,8 +2,9 @@
 /// \file Typed reading and writing of HDF5 datasets and attributes (private to lib/io).
 ///
 /// Files store float64 as IEEE little-endian, integers as int64 little-endian, strings as
-/// variable-length UTF-8. Readers also accept fixed-length strings. Every dataset written here
-/// carries a `units` string attribute (SI symbol, "1" for dimensionless).
+/// fixed-length UTF-8 (variable-length strings are refused on read: their heap has no
+/// checksum). Non-empty arrays are chunked with the Fletcher-32 checksum. Every dataset
+/// written here carries a `units` string attribute (SI symbol, "1" for dimensionless).
 
 #include "core/types.hpp"
 #include "io/detail/hdf5_handles.hpp"
@@ -41,14 +42,14 @@ void write_doubles(hid_t loc, const std::string& name, const double* data, const
 /// Writes an int64 dataset of `shape` with `units`.
 void write_int64s(hid_t loc, const std::string& name, const std::int64_t* data,
                   const Shape& shape, std::string_view units);
-/// Writes a scalar variable-length UTF-8 string dataset.
+/// Writes a scalar fixed-length UTF-8 string dataset.
 void write_string_dataset(hid_t loc, const std::string& name, std::string_view value);
 
 /// Reads a numeric dataset as float64 (HDF5 converts other numeric types), row-major.
 std::vector<double> read_doubles(hid_t loc, const std::string& name);
 /// Reads a numeric dataset as int64, row-major.
 std::vector<std::int64_t> read_int64s(hid_t loc, const std::string& name);
-/// Reads a scalar string dataset (variable or fixed length).
+/// Reads a scalar fixed-length string dataset.
 std::string read_string_dataset(hid_t loc, const std::string& name);
 
 /// Creates a scalar attribute on the object `obj`.

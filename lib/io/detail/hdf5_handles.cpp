@@ -11,6 +11,9 @@ namespace p2f::io::detail {
 
 namespace {
 
+/// The most links or attributes an object header can list (HDF5 stores the count in 16 bits).
+constexpr unsigned kMaxCompact = 65535;
+
 /// Collects the description of each entry of the error stack (H5Ewalk2 callback).
 herr_t collect_error(unsigned /*n*/, const H5E_error2_t* err, void* client) {
   auto& parts = *static_cast<std::vector<std::string>*>(client);
@@ -21,6 +24,15 @@ herr_t collect_error(unsigned /*n*/, const H5E_error2_t* err, void* client) {
   }
   if (!desc.empty() && (parts.empty() || parts.back() != desc)) parts.push_back(std::move(desc));
   return 0;
+}
+
+/// Keeps a group's links and an object's attributes in its object header, however many there
+/// are: the header is checksummed, while the "dense" storage HDF5 switches to past 8 entries
+/// keeps the names in a fractal heap without checksums (a damaged name there crashed HDF5 1.10
+/// while listing a group). `plist` is a group or file creation property list.
+void keep_links_and_attributes_compact(hid_t plist) {
+  check(H5Pset_link_phase_change(plist, kMaxCompact, kMaxCompact - 1), "H5Pset_link_phase_change");
+  check(H5Pset_attr_phase_change(plist, kMaxCompact, kMaxCompact - 1), "H5Pset_attr_phase_change");
 }
 
 }  // namespace
@@ -40,6 +52,10 @@ std::string take_error_stack() {
   // stack as "errno = 28, error message = 'No space left on device'": say that first, with the
   // top of the stack, instead of the dozens of lines below it.
   for (const std::string& p : parts) {
+    // A checksum that fails (the data's Fletcher-32, or the metadata's) means a damaged file.
+    if (p.find("Fletcher32 checksum") != std::string::npos ||
+        p.find("incorrect metadata checksum") != std::string::npos)
+      return fmt::format("a checksum does not match: the file is damaged ({})", p);
     const std::size_t e = p.find("errno = ");
     const std::size_t m = p.find("error message = '", e == std::string::npos ? 0 : e);
     if (e == std::string::npos || m == std::string::npos) continue;
@@ -92,7 +108,13 @@ Handle own(hid_t id, Handle::Closer closer, std::string_view what) {
 Handle create_file(const std::string& path) {
   Handle fapl = own(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate(file access)");
   check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "H5Pset_fclose_degree");
-  return own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+  // The HDF5 1.10 file format: its superblock, object headers, B-trees and heaps carry
+  // checksums, so a damaged file is an error on open or read (the 1.8 default format has none).
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110),
+        "H5Pset_libver_bounds");
+  Handle fcpl = own(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "H5Pcreate(file create)");
+  keep_links_and_attributes_compact(fcpl.get());
+  return own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose,
              fmt::format("cannot create HDF5 file '{}'", path));
 }
 
@@ -102,7 +124,9 @@ Handle open_file_read_only(const std::string& path) {
 }
 
 Handle create_group(hid_t loc, const std::string& name) {
-  return own(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+  Handle gcpl = own(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "H5Pcreate(group create)");
+  keep_links_and_attributes_compact(gcpl.get());
+  return own(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose,
              fmt::format("cannot create group '{}'", name));
 }
 
@@ -125,17 +149,15 @@ ObjectKind object_kind(hid_t loc, const std::string& path) {
       if (!prefix.empty() || (start > 0 && path[0] == '/')) prefix += '/';
       prefix.append(path, start, end - start);
       const htri_t exists = H5Lexists(loc, prefix.c_str(), H5P_DEFAULT);
-      H5Eclear2(H5E_DEFAULT);
-      if (exists <= 0) return ObjectKind::none;
+      // A failure (not a "no") is a damaged group: say so, rather than call the link missing.
+      if (exists < 0) check(-1, fmt::format("cannot look up '{}'", prefix));
+      if (exists == 0) return ObjectKind::none;
     }
     start = end + 1;
   }
   if (prefix.empty()) prefix = path.empty() ? "." : path;  // the root or loc itself
   const hid_t obj = H5Oopen(loc, prefix.c_str(), H5P_DEFAULT);
-  if (obj < 0) {
-    H5Eclear2(H5E_DEFAULT);
-    return ObjectKind::none;
-  }
+  if (obj < 0) check(-1, fmt::format("cannot open '{}'", prefix));
   const H5I_type_t type = H5Iget_type(obj);
   H5Oclose(obj);
   if (type == H5I_GROUP) return ObjectKind::group;

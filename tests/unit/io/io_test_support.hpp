@@ -109,24 +109,59 @@ class H5File {
     }
     return true;
   }
-  /// A scalar string attribute of the object at `object` (variable-length strings). Read in the
-  /// attribute's own character set (HDF5 1.10 converts between sets only once a conversion
-  /// happens to be cached, so the result would depend on earlier reads).
+  /// A scalar fixed-length string attribute of the object at `object` (what pore2field writes;
+  /// nullopt for a variable-length one, so a layout test fails on it). Read in the attribute's
+  /// own character set.
   std::optional<std::string> string_attribute(const std::string& object, const std::string& name) const {
     if (H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0) return std::nullopt;
     const hid_t attr = H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
     const hid_t file_type = H5Aget_type(attr);
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, H5T_VARIABLE);
-    H5Tset_cset(type, H5Tget_cset(file_type));
-    H5Tclose(file_type);
-    char* text = nullptr;
     std::optional<std::string> value;
-    if (H5Aread(attr, type, &text) >= 0 && text) value = std::string(text);
-    H5free_memory(text);
-    H5Tclose(type);
+    if (H5Tget_class(file_type) == H5T_STRING && H5Tis_variable_str(file_type) == 0) {
+      const std::size_t size = H5Tget_size(file_type);
+      const hid_t type = H5Tcopy(H5T_C_S1);
+      H5Tset_size(type, size);
+      H5Tset_strpad(type, H5T_STR_NULLPAD);
+      H5Tset_cset(type, H5Tget_cset(file_type));
+      std::string text(size, '\0');
+      if (H5Aread(attr, type, text.data()) >= 0) value = std::string(text.c_str());
+      H5Tclose(type);
+    }
+    H5Tclose(file_type);
     H5Aclose(attr);
     return value;
+  }
+  /// True when the dataset at `path` is chunked with the Fletcher-32 checksum filter.
+  bool checksummed(const std::string& path) const {
+    const hid_t ds = H5Dopen2(id_, path.c_str(), H5P_DEFAULT);
+    const hid_t dcpl = H5Dget_create_plist(ds);
+    bool found = H5Pget_layout(dcpl) == H5D_CHUNKED &&
+                 H5Pget_filter_by_id2(dcpl, H5Z_FILTER_FLETCHER32, nullptr, nullptr, nullptr, 0, nullptr, nullptr) >= 0;
+    H5Eclear2(H5E_DEFAULT);
+    H5Pclose(dcpl);
+    H5Dclose(ds);
+    return found;
+  }
+  /// True when the group at `path` keeps its links, and its attributes, in its (checksummed)
+  /// object header rather than in HDF5's dense storage (a fractal heap without checksums).
+  bool compact(const std::string& path) const {
+    H5G_info_t info{};
+    H5Gget_info_by_name(id_, path.c_str(), &info, H5P_DEFAULT);
+    H5O_info_t oinfo{};
+    H5Oget_info_by_name2(id_, path.c_str(), &oinfo, H5O_INFO_NUM_ATTRS, H5P_DEFAULT);
+    const hid_t obj = H5Oopen(id_, path.c_str(), H5P_DEFAULT);
+    const hid_t gcpl = H5Gget_create_plist(obj);
+    unsigned max_compact = 0, min_dense = 0;
+    H5Pget_attr_phase_change(gcpl, &max_compact, &min_dense);
+    H5Pclose(gcpl);
+    H5Oclose(obj);
+    return info.storage_type == H5G_STORAGE_TYPE_COMPACT && oinfo.num_attrs <= max_compact;
+  }
+  /// The superblock version (2 and up carry checksums on all the file's metadata).
+  unsigned superblock_version() const {
+    H5F_info2_t info{};
+    H5Fget_info2(id_, &info);
+    return info.super.version;
   }
   /// A scalar numeric attribute read as double.
   std::optional<double> double_attribute(const std::string& object, const std::string& name) const {
@@ -159,16 +194,21 @@ class H5File {
     H5Sclose(space);
   }
   void remove(const std::string& path) { REQUIRE(H5Ldelete(id_, path.c_str(), H5P_DEFAULT) >= 0); }
-  /// Replaces the string attribute `name` of `object`.
-  void set_string_attribute(const std::string& object, const std::string& name, const std::string& value) {
+  /// Replaces the string attribute `name` of `object` (fixed length, as pore2field writes; or
+  /// variable length, as pore2field wrote before 2026-12 and h5py writes a Python str).
+  void set_string_attribute(const std::string& object, const std::string& name, const std::string& value,
+                            bool variable_length = false) {
     if (H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0)
       H5Adelete_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT);
     const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_size(type, variable_length ? H5T_VARIABLE : std::max<std::size_t>(value.size(), 1));
     const hid_t space = H5Screate(H5S_SCALAR);
     const hid_t attr = H5Acreate_by_name(id_, object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const char* text = value.c_str();
-    REQUIRE(H5Awrite(attr, type, &text) >= 0);
+    std::string padded = value;
+    padded.resize(std::max<std::size_t>(value.size(), 1), '\0');
+    REQUIRE(H5Awrite(attr, type, variable_length ? static_cast<const void*>(&text)
+                                                 : static_cast<const void*>(padded.data())) >= 0);
     H5Aclose(attr);
     H5Sclose(space);
     H5Tclose(type);

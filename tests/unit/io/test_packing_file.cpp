@@ -156,7 +156,9 @@ TEST_CASE("io: an HDF5 packing round trip is bit-exact, including subnormals and
 TEST_CASE("io: a packing file has the documented layout with units", "[io]") {
   TempDir dir;
   const std::string path = dir.file("p.h5");
-  io::write_packing(path, small_packing(), some_metadata(), {{"step", {1, 2}}, {"porosity", {0.5, 0.4}}});
+  io::History history{{"step", {1, 2}}, {"porosity", {0.5, 0.4}}};
+  for (int c = 0; c < 10; ++c) history["column_" + std::to_string(c)] = {1.0 * c, 2.0 * c};
+  io::write_packing(path, small_packing(), some_metadata(), history);
   H5File f(path);
   CHECK(f.string_attribute("/", "format") == "pore2field-packing");
   CHECK(f.double_attribute("/", "format_version") == 1.0);
@@ -183,6 +185,30 @@ TEST_CASE("io: a packing file has the documented layout with units", "[io]") {
   CHECK(f.string_attribute("/metadata", "git_commit") == "abc123");
   CHECK(f.shape("/metadata/resolved_config") == std::vector<hsize_t>{});
   CHECK(f.shape("/xdmf/polyvertex_3") == std::vector<hsize_t>{3});
+  // Checksums on everything read back: the file's metadata (superblock 2 or later, the HDF5 1.10
+  // format) and each non-empty array's data (Fletcher-32 chunks), so a damaged byte is an error.
+  CHECK(f.superblock_version() >= 2);
+  for (const char* ds : {"/box/lo", "/box/hi", "/spheres/id", "/spheres/position", "/spheres/radius",
+                         "/history/step", "/xdmf/polyvertex_3"})
+    CHECK(f.checksummed(ds));
+  for (const char* g : {"/", "/metadata", "/spheres", "/history"}) CHECK(f.compact(g));
+}
+
+TEST_CASE("io: a variable-length string in a packing is refused, naming file, object and why", "[io]") {
+  // pore2field wrote variable-length strings before 2026-12 (and h5py writes a Python str so): a
+  // damaged one crashed HDF5 1.10 inside its global heap, so none is read now.
+  TempDir dir;
+  const std::string path = dir.file("p.h5");
+  io::write_packing(path, small_packing(), some_metadata());
+  {
+    H5File f(path, true);
+    f.set_string_attribute("/spheres/radius", "units", "m", /*variable_length=*/true);
+  }
+  const std::string error = input_error_of([&] { io::read_packing(path); });
+  CHECK_THAT(error, Catch::Contains(path));
+  CHECK_THAT(error, Catch::Contains("attribute 'units' of '/spheres/radius'"));
+  CHECK_THAT(error, Catch::Contains("variable-length string"));
+  CHECK_THAT(error, Catch::Contains("scripts/upgrade_h5.py"));
 }
 
 TEST_CASE("io: writing a packing replaces the old file atomically and writes its XDMF", "[io]") {
