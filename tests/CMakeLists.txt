@@ -7,16 +7,18 @@ set(P2F_SOURCE_DIR_DEFINE "P2F_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 # Object library, not static: sanitizer_options.cpp defines symbols nothing references, which
 # a static archive would drop.
-add_library(p2f_catch_main OBJECT catch_main.cpp sanitizer_options.cpp)
+add_library(p2f_sanitizer_options OBJECT sanitizer_options.cpp)
+target_compile_definitions(p2f_sanitizer_options PRIVATE ${P2F_SOURCE_DIR_DEFINE})
+p2f_apply_common(p2f_sanitizer_options)
+add_library(p2f_catch_main OBJECT catch_main.cpp)
 target_link_libraries(p2f_catch_main PUBLIC Catch2::Catch2)
-target_compile_definitions(p2f_catch_main PRIVATE ${P2F_SOURCE_DIR_DEFINE})
 p2f_apply_common(p2f_catch_main)
 
 # p2f_add_test_suite(<name> SOURCES ... DEPS ...)
 function(p2f_add_test_suite name)
   cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(p2f_test_${name} ${T_SOURCES})
-  target_link_libraries(p2f_test_${name} PRIVATE p2f_catch_main ${T_DEPS})
+  target_link_libraries(p2f_test_${name} PRIVATE p2f_catch_main p2f_sanitizer_options ${T_DEPS})
   target_compile_definitions(p2f_test_${name} PRIVATE ${P2F_SOURCE_DIR_DEFINE})
   p2f_apply_common(p2f_test_${name})
   # Tests tagged [slow] (seconds in Release, minutes under the sanitizers) run in the Release
@@ -48,9 +50,8 @@ add_subdirectory(cli)
 add_subdirectory(study)
 add_subdirectory(layout)
 
-if(P2F_BUILD_FUZZERS)
-  add_subdirectory(fuzz)
-endif()
+# The readers' fuzz targets: their corpora replayed in every suite; libFuzzer runs with clang.
+add_subdirectory(fuzz)
 
 # The lattice-Boltzmann reference model, when this build has Palabos.
 if(TARGET p2f_lbm)

@@ -3,6 +3,8 @@
 
 #include "config/detail/sections.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace p2f::config::detail {
@@ -167,6 +169,14 @@ void read_stages(MapReader& r, std::vector<sim::StageParams>& stages) {
     sim::StageParams p;
     p.name = name;
     MapReader s = r.section(name);
+    // A stage's name is part of output file names (<name>_<stage>.csv) and of key paths
+    // (stages.<stage>.kind): one plain word (a fuzzer found "a atages:... r\"" accepted).
+    const bool plain = std::all_of(name.begin(), name.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    });
+    if (!plain)
+      throw input_error(s.location(), "stages", fmt::format("\"{}\"", name),
+                        "a stage name is one word of letters, digits, '_' and '-' (it names output files)");
     read_stage(s, p);
     stages.push_back(std::move(p));
   }

@@ -28,6 +28,9 @@ Dimension Dimension::pow(int n) const {
 
 namespace {
 
+/// The largest exponent magnitude of a unit factor and of a whole unit's dimension.
+constexpr int kMaxExponent = 12;
+
 /// Base symbols in the order str() writes them (kg first: "kg m^-1 s^-2").
 struct BaseSymbol {
   int index;
@@ -339,13 +342,19 @@ bool QuantityParser::parse_factor(bool first, int sign) {
   }
   exponent *= sign;
   dimension_ = dimension_ * unit->dimension.pow(exponent);
+  // The product keeps the rule of a written exponent, so that every quantity accepted can be
+  // written back in SI ("<value> kg^a*m^b*s^c") and read again.
+  for (int e : dimension_.exponent)
+    if (e > kMaxExponent || e < -kMaxExponent)
+      return fail(fmt::format("the unit's dimension {} has an exponent above {} in magnitude",
+                              dimension_.str(), kMaxExponent));
   exp10_ += static_cast<long long>(scale.exp10) * exponent;
   mantissa_ *= std::pow(scale.mantissa, exponent);
   return true;
 }
 
 bool QuantityParser::parse_exponent(int& exponent) {
-  constexpr int max_exponent = 12;
+  constexpr int max_exponent = kMaxExponent;
   ++pos_;  // '^'
   std::size_t end = pos_;
   if (end < text_.size() && (text_[end] == '-' || text_[end] == '+')) ++end;

@@ -12,3 +12,7 @@ if(NOT P2F_SANITIZE)
                    ${PROJECT_SOURCE_DIR}/benchmarks/study/run.sh)
   set_tests_properties("study: quick" PROPERTIES TIMEOUT 900)
 endif()
+# check.py itself: a check over no rows, or over rows that failed, must fail.
+add_test(NAME "study: check.py fails on empty selections and failed rows"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_selftest.py
+                 ${PROJECT_SOURCE_DIR}/benchmarks/study/check.py)

@@ -237,6 +237,15 @@ TEST_CASE("config: material, dem and pack sections read angles, units and limits
                     Catch::Contains("case.yaml:2:20: pack.friction_factor = 1.2"));
 }
 
+TEST_CASE("config: a stage name is one plain word (it names output files and key paths)", "[config][stages]") {
+  CHECK(error_of("stages:\n  my/stage:\n    kind: settle\n") ==
+        "case.yaml:2:3: stages = \"my/stage\" (a stage name is one word of letters, digits, '_' and '-' "
+        "(it names output files))");
+  // Found by fuzz_yaml: a name with dots and quotes was accepted and its resolved YAML unreadable.
+  CHECK_THAT(error_of("stages:\n atages:\n a atages:... r\"\n"), Catch::Contains("a stage name is one word"));
+  CHECK(parse_scenario("stages:\n  Stage_2-b: {kind: settle}\n", "case.yaml").stages[0].name == "Stage_2-b");
+}
+
 TEST_CASE("config: stages are read in file order with their walls and face pressures", "[config][stages]") {
   const Scenario s = parse_scenario(
       "stages:\n  pack: {kind: pack}\n  oedo:\n    kind: consolidation\n    walls:\n"

@@ -201,6 +201,12 @@ TEST_CASE("core: malformed quantities are rejected with the reason", "[core][uni
         "exponent out of range (at most 12 in magnitude) in '1 m^-2147483648'");
   CHECK(parse_error("1e-9223372036854775808") == "number out of range in '1e-9223372036854775808'");
   CHECK(parse_error("1 %") == "unexpected '%' where a unit was expected in '1 %'");
+  // A product of factors keeps the same bound as one exponent, so what is accepted can be
+  // written back in SI and read again (a fuzzer found "6 P*P*...*Pa" accepted as kg^28).
+  CHECK(parse_error("1 m^12*m") ==
+        "the unit's dimension m^13 has an exponent above 12 in magnitude in '1 m^12*m'");
+  CHECK(parse_quantity("1 m^12*m/m").quantity.has_value() == false);
+  CHECK(parse_quantity("1 m^6*m^6").quantity->dimension.exponent[0] == 12);
 }
 
 TEST_CASE("core: the sign of zero is kept", "[core][units]") {

@@ -1,0 +1,3 @@
+stages:
+ atages:
+ a atages:... r"
