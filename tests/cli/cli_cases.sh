@@ -257,6 +257,36 @@ PY
     grep '"K"' <<<"$out" | cmp - k_current.txt || fail "K after the upgrade differs: $out"
     /usr/bin/python3 "$src/scripts/upgrade_h5.py" old.h5 > up.txt
     grep -qF "old.h5: already current" up.txt || fail "a second upgrade said: $(cat up.txt)" ;;
+  readme_commands)
+    # Every command of the README's command list runs as written, on small inputs standing in
+    # for its placeholder files (case.yaml, pack.yaml, packing.h5, x_checkpoint.h5, file.h5).
+    sed -e 's/^\(  n:\) *[0-9]*/\1 60/' -e 's/^\(  porosity:\) *[0-9.]*/\1 0.8/' \
+        -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.5/' -e 's/^\(    duration:\).*/\1 0.2 ms/' \
+        -e 's/^\(  name:\).*/\1 x/' -e 's/^\(  directory:\).*/\1 ./' \
+        -e 's/^output:/output:\n  checkpoint_interval: 100/' "$src"/config/injection.yaml > case.yaml
+    small_case; mv small.yaml pack.yaml
+    printf 'psd:\n  kind: monodisperse\n  diameter: 1 mm\ncloud:\n  n: 12\n  porosity: 0.85\n  seed: 1\n'\
+'pack:\n  target_porosity: 0.6\noutput:\n  directory: .\n  name: tiny\n' > tiny.yaml
+    run_p2f 0 pack tiny.yaml -o packing.h5
+    cp packing.h5 file.h5
+    awk '/^## The program/{f=1} f&&/^```/{n++; if(n==2) exit; next} f&&n==1' "$src/README.md" \
+      | grep -E '^(pore2field|mpirun) ' | sed -E 's/ {2,}.*//' > commands.txt
+    n=$(wc -l < commands.txt)
+    [ "$n" -ge 10 ] || fail "only $n commands found in the README's command list: $(cat commands.txt)"
+    lbm=0; "$bin" --version | grep -q Palabos && lbm=1
+    while read -r line; do
+      read -ra words <<<"$line"
+      for i in "${!words[@]}"; do [ "${words[$i]}" = pore2field ] && words[$i]=$bin; done
+      if grep -q -- "--model lbm" <<<"$line" && [ $lbm = 0 ]; then
+        # Built without Palabos: the command says which package it needs.
+        [ "${words[0]}" = mpirun ] && continue
+        run_p2f 2 "${words[@]:1}"; contains "libplb-dev"; continue
+      fi
+      [ "${words[0]}" = mpirun ] &&
+        words=(env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe "${words[@]:1}")
+      out=$("${words[@]}" 2>&1) || fail "README command failed: $line
+$out"
+    done < commands.txt ;;
   info_describes_packing)
     small_case
     run_p2f 0 pack small.yaml -o p.h5
