@@ -1,6 +1,7 @@
 #include "lbm/voxel_grid.hpp"
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -59,6 +60,10 @@ VoxelGrid make_grid(const particles::Packing& packing, Real resolution, std::int
                                   "(about {:.0f} GB); lower the resolution",
                                   g.n[0], g.n[1], g.n[2], total, static_cast<double>(max_nodes),
                                   static_cast<double>(max_nodes) * 200e-9));
+  // Palabos's D3Q19 lattice with the fields beside it takes about 200 bytes a node.
+  check_fits_in_memory(fmt::format("--resolution {}: the lattice of {} x {} x {} nodes", resolution, g.n[0],
+                                   g.n[1], g.n[2]),
+                       static_cast<std::uint64_t>(total), 200);
   return g;
 }
 

@@ -1,6 +1,7 @@
 #include "particles/loose_cloud.hpp"
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 
 #include <fmt/format.h>
 
@@ -80,6 +81,9 @@ Packing make_loose_cloud(const PsdParams& psd, const LooseCloudParams& params, P
   psd.validate();
   params.validate();
   std::mt19937_64 rng(params.seed);
+  // A sphere's DEM state (five vectors, three scalars, an id) and its ~6 contacts with their
+  // history take over 500 bytes: refuse before allocating what the machine cannot hold.
+  check_fits_in_memory(fmt::format("cloud.n = {}", params.n), static_cast<std::uint64_t>(params.n), 500);
   std::vector<Real> diameters = sample_diameters(psd, static_cast<std::size_t>(params.n), rng);
 
   Real solid = 0.0;

@@ -3,6 +3,7 @@
 #include "triangulation/triangulate.hpp"
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Periodic_3_regular_triangulation_3.h>
@@ -21,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <optional>
 #include <cmath>
 #include <unordered_map>
@@ -60,6 +62,17 @@ void check_input(const particles::Packing& packing) {
                                  packing.box.lo.y(), packing.box.lo.z(), packing.box.hi.x(),
                                  packing.box.hi.y(), packing.box.hi.z()));
   if (s.empty()) throw InputError("triangulation: the packing has no sphere (empty box)");
+  // Sizes before anything is allocated: PoreMesh indexes vertices and cells with 32-bit integers
+  // (about 6.7 cells a sphere, 27 images a sphere in a periodic cell), and the mesh with its
+  // pore geometry and solve takes about 4 kB a sphere (perm's peak at 20 000 spheres); 2 kB is
+  // the bound, so a packing refused here could not have been meshed.
+  const double vertices = static_cast<double>(s.n()) * (packing.all_periodic() ? 27.0 : 1.0);
+  if (8.0 * vertices > static_cast<double>(std::numeric_limits<CellIndex>::max()))
+    throw InputError(fmt::format("triangulation: {} spheres{} give about {:.3g} cells, more than the "
+                                 "{} that the pore mesh's 32-bit cell indices count",
+                                 s.n(), packing.all_periodic() ? " (with their periodic images)" : "",
+                                 8.0 * vertices, std::numeric_limits<CellIndex>::max()));
+  check_fits_in_memory(fmt::format("triangulation: the pore mesh of {} spheres", s.n()), s.n(), 2000);
   for (std::size_t i = 0; i < s.n(); ++i) {
     if (!s.position[i].allFinite() || !std::isfinite(s.radius[i]) || s.radius[i] <= 0)
       throw InputError(fmt::format("triangulation: sphere {} (id {}) has a non-finite centre or a radius <= 0",

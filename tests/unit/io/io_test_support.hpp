@@ -193,6 +193,21 @@ class H5File {
     H5Dclose(ds);
     H5Sclose(space);
   }
+  /// Replaces the dataset at `path` by a chunked dataset of shape `dims` whose chunks
+  /// are never written (int64 when `integer`): it declares far more data than the file stores.
+  void declare_unwritten(const std::string& path, const std::vector<hsize_t>& dims, bool integer = false) {
+    if (exists(path)) H5Ldelete(id_, path.c_str(), H5P_DEFAULT);
+    const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    std::vector<hsize_t> chunk(dims.size(), 1);
+    chunk[0] = 1024;
+    H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+    const hid_t ds = H5Dcreate2(id_, path.c_str(), integer ? H5T_STD_I64LE : H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    REQUIRE(ds >= 0);
+    H5Dclose(ds);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+  }
   void remove(const std::string& path) { REQUIRE(H5Ldelete(id_, path.c_str(), H5P_DEFAULT) >= 0); }
   /// Replaces the string attribute `name` of `object` (fixed length, as pore2field writes; or
   /// variable length, as pore2field wrote before 2026-12 and h5py writes a Python str).

@@ -313,6 +313,14 @@ TEST_CASE("io: reading checks datasets, shapes and values, naming file, dataset 
   CHECK(corrupt_and_read([](H5File& f) { f.overwrite("/spheres/id", std::vector<std::int64_t>{0, -1, 2}); }) ==
         p + "/spheres/id[1] = -1 (must be in [0, 9223372036854775806])");
   CHECK(corrupt_and_read([](H5File& f) { f.remove("/box"); }) == p + "'/box/lo' (missing dataset)");
+  // A shape that declares more than the file stores is refused before anything is allocated.
+  CHECK(corrupt_and_read([](H5File& f) {
+          f.declare_unwritten("/spheres/position", {4000000000, 3});
+          f.declare_unwritten("/spheres/radius", {4000000000});
+          f.declare_unwritten("/spheres/id", {4000000000}, /*integer=*/true);
+        }) ==
+        p + "dataset '/spheres/position' declares 12000000000 elements (96000000000 bytes) but the file stores 0 "
+            "bytes of it (a damaged file)");
   CHECK(corrupt_and_read([](H5File& f) { f.replace("/psd/passing", {2}, {0.5, 1}); }) ==
         p + "/psd/passing = shape (2) (must have shape (0) like /psd/diameters)");
 }
