@@ -68,7 +68,7 @@ case "$case_name" in
   validate_negative)
     printf 'cloud:\n  n: 0\n' > bad.yaml
     run_p2f 2 validate bad.yaml
-    contains "bad.yaml:2:"; contains "cloud.n"; contains "0" ;;
+    contains "bad.yaml:2:6: cloud.n = 0 (must be >= 1)" ;;
   validate_malformed)
     printf 'psd:\n  kind: [monodisperse\n' > bad.yaml
     run_p2f 2 validate bad.yaml
@@ -122,7 +122,7 @@ YAML
     small_case
     sed -i 's/target_porosity: 0.47/target_porosity: 0.2/' small.yaml
     run_p2f 1 pack small.yaml -o p.h5
-    contains "unreachable"; contains "0.2"
+    contains "the target porosity 0.2 is unreachable"
     [ -s p.h5 ] || fail "the densest packing reached was not written" ;;
   pack_backs_off_crushed_sphere)
     # The paper's mixture at 50 kPa (sigma / E = 5e-3): by step 80 a fine sphere is crushed
@@ -291,7 +291,8 @@ $out"
     small_case
     run_p2f 0 pack small.yaml -o p.h5
     run_p2f 0 info p.h5
-    contains "packing"; contains "300"; contains "command:"; contains "pack small.yaml -o p.h5" ;;
+    contains "kind:       packing (format pore2field-packing"; contains "spheres:    300"
+    contains "command:"; contains "pack small.yaml -o p.h5" ;;
   info_rejects_text_file)
     printf '0 0 0 1\n' > s.txt
     run_p2f 2 info s.txt
