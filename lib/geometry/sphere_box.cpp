@@ -10,9 +10,15 @@ namespace p2f::geometry {
 namespace {
 
 /// Primitive of sqrt(r^2 - x^2) on [-r, r].
+///
+/// Here and below r^2 - x^2 is computed as (r - x)(r + x): exactly 0 at x = +-r and without
+/// cancellation near it. Written r * r - x * x, a compiler that contracts it into a fused
+/// multiply-add (clang with -march=native) leaves the rounding error of r * r, and sqrt turns
+/// that 1e-17 into 1e-9: noise the adaptive quadrature below could never converge on (it then
+/// recursed to its full depth of 40 on both halves: a sphere centred on an edge took minutes).
 Real half_chord_primitive(Real x, Real r) {
   const Real xc = std::clamp(x, -r, r);
-  const Real s = std::sqrt(std::max(r * r - xc * xc, 0.0));
+  const Real s = std::sqrt(std::max((r - xc) * (r + xc), 0.0));
   return 0.5 * (xc * s + r * r * std::asin(xc / r));
 }
 
@@ -29,7 +35,7 @@ Real disc_rectangle_area(Real r, Real x0, Real x1, Real y0, Real y1) {
   std::size_t n = 2;
   for (Real y : {y0, y1}) {
     if (std::abs(y) >= r) continue;
-    const Real x = std::sqrt(r * r - y * y);
+    const Real x = std::sqrt((r - y) * (r + y));
     for (Real c : {-x, x}) {
       if (!(c > a && c < b)) continue;
       std::size_t k = n++;
@@ -43,7 +49,7 @@ Real disc_rectangle_area(Real r, Real x0, Real x1, Real y0, Real y1) {
     const Real u = cuts[k], v = cuts[k + 1];
     if (v <= u) continue;
     const Real m = 0.5 * (u + v);
-    const Real s = std::sqrt(std::max(r * r - m * m, 0.0));
+    const Real s = std::sqrt(std::max((r - m) * (r + m), 0.0));
     const Real top_mid = std::min(y1, s), bottom_mid = std::max(y0, -s);
     if (top_mid <= bottom_mid) continue;
     const Real circle = half_chord_primitive(v, r) - half_chord_primitive(u, r);
@@ -120,7 +126,7 @@ Real integrate_sections(const BoxCut& k, Real r, Real scale, const Section& sect
   for (Real v : {k.lo[g], k.hi[g]}) add_level(v * v);
   std::sort(levels.begin(), levels.end());
   auto f = [&](Real z) {
-    const Real rho = std::sqrt(std::max(r * r - z * z, 0.0));
+    const Real rho = std::sqrt(std::max((r - z) * (r + z), 0.0));
     return section(rho, k.lo[e], k.hi[e], k.lo[g], k.hi[g]);
   };
   const Real tol = 1e-13 * scale;
