@@ -219,6 +219,9 @@ YAML
         -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.47/' -e 's/^\(    duration:\).*/\1 1 ms/' \
         -e 's/^output:/output:\n  checkpoint_interval: 300/' "$src"/config/injection.yaml > inj.yaml
     run_p2f 0 run inj.yaml
+    # Under AddressSanitizer, HDF5 1.10's own leaks on the error paths of damaged files would
+    # abort the refusals: tests/lsan.supp suppresses those (libhdf5 frames only) and says why.
+    export LSAN_OPTIONS="suppressions=$src/tests/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
     mutate() { /usr/bin/python3 "$src/tests/cli/mutate_files.py" --timeout 120 "$@" || fail "a mutant crashed (above)"; }
     mutate --seed 1 --count 200 --file out/small_packing.h5 -- "$bin" perm {}
     mutate --seed 2 --count 100 --file out/small_packing.h5 -- "$bin" info {}
@@ -273,7 +276,7 @@ PY
       | grep -E '^(pore2field|mpirun) ' | sed -E 's/ {2,}.*//' > commands.txt
     n=$(wc -l < commands.txt)
     [ "$n" -ge 10 ] || fail "only $n commands found in the README's command list: $(cat commands.txt)"
-    lbm=0; "$bin" --version | grep -q Palabos && lbm=1
+    lbm=0; "$bin" --version | grep -q "Palabos [0-9]" && lbm=1
     while read -r line; do
       read -ra words <<<"$line"
       for i in "${!words[@]}"; do [ "${words[$i]}" = pore2field ] && words[$i]=$bin; done
