@@ -32,3 +32,6 @@ foreach(_c IN LISTS _cases)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties("cli: ${_c}" PROPERTIES TIMEOUT 300)
 endforeach()
+# 800 mutants, one process each: 30 s in Release, 5-7 minutes under AddressSanitizer (each
+# refusal of a damaged HDF5 file symbolises the library's suppressed leaks).
+set_tests_properties("cli: mutated_files_refused" PROPERTIES TIMEOUT 900)
