@@ -3,15 +3,13 @@
 // p2f::InputError; what is accepted passes dem::EngineState::validate() (the reader checks it).
 #include "core/error.hpp"
 #include "fuzz_input_file.hpp"
-#include "io/results_file.hpp"
 #include "io/checkpoint_file.hpp"
 
 #include <cstddef>
 #include <cstdint>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const bool prepared = (p2f::io::prepare_hdf5_for_process(), true);
-  (void)prepared;
+  p2f::fuzz::prepare_hdf5_once();
   const p2f::fuzz::InputFile file(data, size, "x_checkpoint.h5");
   try {
     p2f::dem::EngineState engine;

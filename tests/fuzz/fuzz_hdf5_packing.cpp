@@ -3,7 +3,6 @@
 // sanitizer report is a bug.
 #include "core/error.hpp"
 #include "fuzz_input_file.hpp"
-#include "io/results_file.hpp"
 #include "io/packing_file.hpp"
 
 #include <cmath>
@@ -11,8 +10,7 @@
 #include <cstdint>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const bool prepared = (p2f::io::prepare_hdf5_for_process(), true);
-  (void)prepared;
+  p2f::fuzz::prepare_hdf5_once();
   const p2f::fuzz::InputFile file(data, size, "packing.h5");
   try {
     p2f::io::History history;

@@ -1,5 +1,7 @@
 #pragma once
 // The fuzzers of file readers: the input bytes as a file on disk (HDF5 opens files by name).
+#include "io/results_file.hpp"
+
 #include <unistd.h>
 
 #include <cstddef>
@@ -9,6 +11,12 @@
 #include <string>
 
 namespace p2f::fuzz {
+
+/// HDF5's process settings (io::prepare_hdf5_for_process), once per fuzzer process.
+inline void prepare_hdf5_once() {
+  static const bool prepared = (io::prepare_hdf5_for_process(), true);
+  (void)prepared;
+}
 
 /// A file holding the fuzzer's bytes, in $TMPDIR (or /tmp), removed when it goes out of scope.
 class InputFile {

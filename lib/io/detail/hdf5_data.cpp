@@ -134,12 +134,11 @@ void check_readable_size(hid_t dataset, const std::string& name, std::uint64_t n
     throw Hdf5Error(fmt::format("dataset '{}' declares {} elements ({:.0Lf} bytes) but the file "
                                 "stores {:.0Lf} bytes of it (a damaged file)",
                                 name, n, bytes, stored));
-  const long double memory = static_cast<long double>(physical_memory_bytes());
-  if (memory > 0 && bytes > memory)
-    throw Hdf5Error(fmt::format("dataset '{}' has {} elements ({:.3g} GB), more than this "
-                                "machine's memory ({:.3g} GB)",
-                                name, n, static_cast<double>(bytes) / 1e9,
-                                static_cast<double>(memory) / 1e9));
+  try {
+    check_fits_in_memory(fmt::format("dataset '{}'", name), n, bytes_each);
+  } catch (const InputError& e) {
+    throw Hdf5Error(e.what());  // the reader adds the file's name (reading_user_file)
+  }
 }
 
 template <class T>
