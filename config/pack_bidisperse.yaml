@@ -1,6 +1,7 @@
 # The paper's bi-disperse glass beads (Tong, Catalano & Chareyre 2012, Section 2.2): fine
 # 0.50-0.63 mm and coarse 2.80-3.15 mm diameters mixed at a fine mass ratio M = 0.3, packed by
-# growth and lubrication to a porosity of 0.35 under 10 kPa.
+# growth and lubrication to a porosity of 0.33 under 10 kPa (growth alone ends at 0.339 here:
+# the friction decrease of the paper's Fig. 7 takes it from there).
 #
 #   pore2field pack config/pack_bidisperse.yaml -o bidisperse.h5
 #   pore2field perm bidisperse.h5
@@ -33,7 +34,7 @@ dem:
   time_step_safety: 0.5
 
 pack:
-  target_porosity: 0.35
+  target_porosity: 0.33
   target_stress: 10 kPa
   friction_factor: 0.95         # tan(phi) x 0.95 per lubrication step
   lubrication_interval: 300

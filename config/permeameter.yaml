@@ -1,5 +1,7 @@
 # pore2field example scenario: 3000 spheres of the paper's bi-disperse mixture (M = 0.3),
-# packed by growth and lubrication to a porosity of 0.37, then the permeameter along x, y, z.
+# packed by growth and lubrication to a porosity of 0.34, then the permeameter along x, y, z.
+# (This sample reaches 0.275-0.347 from growth at 30 deg and 0.361-0.367 from growth at 60 deg;
+# a target outside is refused with what is reachable: docs/model.md section 2.)
 #
 #   pore2field validate config/permeameter.yaml             # check it
 #   pore2field validate --resolved config/permeameter.yaml  # every setting, defaults filled in
@@ -29,7 +31,7 @@ material:                     # glass beads, soft contacts (sigma / E = 1e-3 at 
   friction_angle: 30 deg      # the packer's initial friction, restored at the end
 
 pack:                         # growth and lubrication (docs/model.md section 2)
-  target_porosity: 0.37
+  target_porosity: 0.34
   target_stress: 10 kPa       # mean stress held while the friction decreases
 
 flow:                         # the pore fluid (docs/model.md sections 3-5)

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <numbers>
 #include <optional>
 
 namespace p2f::packing {
@@ -85,10 +86,19 @@ struct FrictionPoint {
   dem::EngineState engine;
   Real mu;
   Real growth_factor;
+  Real porosity;
 };
 
 /// Halvings of the friction interval after an overshoot (8: 1/256 of the last geometric step).
 constexpr int max_friction_halvings = 8;
+/// Lubrication intervals a packing in the porosity band is waited for to reach equilibrium.
+constexpr std::int64_t max_band_wait = 20;
+
+/// The friction of the second growth, when growth at the material's friction ends denser than
+/// the target: 60 deg (tan = 1.73). Without rolling resistance more friction hardly loosens a
+/// grown packing further: on the paper's mixture (3000 spheres, M = 0.3, 10 kPa) growth at
+/// 40-85 deg ends at porosity 0.361-0.368 with no trend, against 0.347 at 30 deg.
+constexpr Real loose_growth_friction_angle = std::numbers::pi / 3.0;
 
 /// The packing at the PSD's own scale: every length divided by the growth factor.
 particles::Packing rescaled(const dem::DemEngine& e, const particles::Packing& cloud, Real growth_factor) {
@@ -138,7 +148,7 @@ class Packer {
  public:
   Packer(const particles::Packing& cloud, const particles::Material& material, const dem::DemParams& dem_params,
          const PackParams& params, Progress* progress)
-      : cloud_(cloud), material_(material), params_(params), progress_(progress),
+      : cloud_(cloud), material_(material), dem_params_(dem_params), params_(params), progress_(progress),
         e_(cloud.spheres, cloud.box, material, dem_params, {}, cloud.periodic), goal_(params.target_stress),
         fast_rate_(2.0 * goal_ / material.young_modulus), mu_(std::tan(material.friction_angle)) {
     start_porosity_ = dem::measure(e_).porosity;
@@ -180,10 +190,12 @@ class Packer {
       progress_->update(static_cast<std::int64_t>(1000.0 * std::clamp(done, 0.0, 1.0)));
     }
     if (stage_ == growth && goal_reached_ && stress_error < 0.05 && m_.unbalanced_force < params_.max_unbalanced_force) {
-      end_growth(step);
+      return end_growth(step);
     } else if (at_lubrication) {
       lubricate(step);
     } else if (stage_ == relaxation && stress_error < 0.01 && m_.unbalanced_force < params_.max_unbalanced_force) {
+      if (relaxing_from_growth_ && m_.porosity < params_.target_porosity - params_.porosity_tolerance)
+        return dense_growth();
       return false;
     }
     return true;
@@ -240,12 +252,93 @@ class Packer {
     return false;
   }
 
-  void end_growth(std::int64_t step) {
-    spdlog::info("pack: growth done at step {}: porosity {:.4f}, Z {:.2f}, growth factor {:.4f}", step, m_.porosity,
-                 m_.coordination, growth_factor_);
-    stage_ = m_.porosity <= params_.target_porosity + 0.5 * params_.porosity_tolerance ? relaxation : lubrication;
-    result_.friction_angle = material_.friction_angle;
+  /// The end of growth: relaxation when the porosity is in the band, lubrication above it;
+  /// below it (growth alone compacted past the target), growth again from the cloud at a high
+  /// friction, and when that too ends below the band the target is refused with the loosest
+  /// porosity reached (false: the packing stops).
+  bool end_growth(std::int64_t step) {
+    const Real mu_deg = std::atan(mu_) * 180.0 / std::numbers::pi;
+    spdlog::info("pack: growth done at step {}: porosity {:.4f}, Z {:.2f}, growth factor {:.4f}, friction {:.4g} deg",
+                 step, m_.porosity, m_.coordination, growth_factor_, mu_deg);
+    result_.friction_angle = std::atan(mu_);
+    result_.growth_friction_angle = std::atan(mu_);
     stage_start_ = step;
+    const Real band_top = params_.target_porosity + 0.5 * params_.porosity_tolerance;
+    const Real band_bottom = params_.target_porosity - 0.5 * params_.porosity_tolerance;
+    if (m_.porosity < band_bottom) return dense_growth();
+    stage_ = m_.porosity <= band_top ? relaxation : lubrication;
+    // The grown packing is the first one a friction step that compacts past the band goes back
+    // to. One in the band relaxes at once; as the relaxation brings the stress from within 5 %
+    // to within 1 % of the goal, growth goes on and may compact it past the band (0.3494 to
+    // 0.3453 on 10 000 spheres of the paper's mixture at 60 deg): it is judged again after.
+    if (stage_ == lubrication) above_ = FrictionPoint{e_.snapshot(), mu_, growth_factor_, m_.porosity};
+    relaxing_from_growth_ = stage_ == relaxation;
+    return true;
+  }
+
+  /// Growth compacted below the target: growth again at a high friction, or, after that one,
+  /// the target refused (false: the packing stops).
+  bool dense_growth() {
+    const Real mu_deg = std::atan(mu_) * 180.0 / std::numbers::pi;
+    growth_ends_.push_back({mu_deg, m_.porosity});
+    if (!first_growth_ && std::atan(mu_) < loose_growth_friction_angle) {
+      first_growth_ = FrictionPoint{e_.snapshot(), mu_, growth_factor_, m_.porosity};
+      first_growth_measures_ = m_;
+      first_growth_history_ = result_.history;
+      regrow();
+      return true;
+    }
+    // Refused: the packing kept is the loosest of the growths (a grown packing at a high
+    // friction is not always looser: the outcome scatters by a few 1e-3).
+    if (first_growth_ && first_growth_measures_.porosity > m_.porosity) {
+      result_.steps_discarded = e_.step_count();
+      e_ = dem::DemEngine::restore(first_growth_->engine);
+      mu_ = first_growth_->mu;
+      growth_factor_ = first_growth_->growth_factor;
+      m_ = first_growth_measures_;
+      result_.friction_angle = result_.growth_friction_angle = std::atan(mu_);
+      result_.history = first_growth_history_;
+    }
+    std::string tried;
+    for (const auto& [deg, n] : growth_ends_)
+      tried += fmt::format("{}{:.4f} at {:.4g} deg", tried.empty() ? "" : " and ", n, deg);
+    result_.status = {StatusCode::not_converged,
+                      fmt::format("pack: the target porosity {} is looser than growth reaches for this size "
+                                  "distribution at pack.target_stress = {:.4g} Pa: growth stops at porosity {} "
+                                  "friction; the packing kept is the loosest, {:.4f} (stable, mean stress "
+                                  "{:.4g} Pa): ask for pack.target_porosity <= {:.3f}",
+                                  params_.target_porosity, goal_, tried, m_.porosity, m_.mean_stress,
+                                  std::floor(1000.0 * m_.porosity) / 1000.0)};
+    return false;
+  }
+
+  /// Growth again from the cloud, at loose_growth_friction_angle: the first growth, at the
+  /// material's friction, compacted below the target. The history restarts with the cloud; the
+  /// growth rate keeps its back-offs.
+  void regrow() {
+    spdlog::info("pack: growth at friction {:.4g} deg compacted to {:.4f}, below the target {}; growing again "
+                 "from the cloud at {:.4g} deg",
+                 std::atan(mu_) * 180.0 / std::numbers::pi, m_.porosity, params_.target_porosity,
+                 loose_growth_friction_angle * 180.0 / std::numbers::pi);
+    result_.first_growth_porosity = m_.porosity;
+    result_.steps_discarded += e_.step_count();
+    // The time step is re-estimated every step, not every dem.check_interval steps: at 60 deg
+    // the tangential springs rarely slide, and a fine sphere's first contact between two
+    // estimates found the step at 2.3-3.5 x its critical value (400 spheres of the paper's
+    // mixture: unstable four times, at any growth rate).
+    dem::DemParams every_step = dem_params_;
+    every_step.check_interval = 1;
+    e_ = dem::DemEngine(cloud_.spheres, cloud_.box, material_, every_step, {}, cloud_.periodic);
+    mu_ = std::tan(loose_growth_friction_angle);
+    e_.set_friction_angle(loose_growth_friction_angle);
+    growth_factor_ = 1.0;
+    goal_reached_ = false;
+    relaxing_from_growth_ = false;
+    saved_.clear();
+    stage_ = growth;
+    stage_start_ = 0;
+    truncate_history(result_.history, 0);
+    m_ = dem::measure(e_);
   }
 
   /// A lubrication check: the next friction, a bisection back after an overshoot, or the end.
@@ -256,10 +349,17 @@ class Packer {
     const bool settled = m_.unbalanced_force < 2.0 * params_.max_unbalanced_force ||
                          step - stage_start_ >= 4 * params_.lubrication_interval;
     if (!settled) return;
-    stage_start_ = step;
     const Real band_top = params_.target_porosity + 0.5 * params_.porosity_tolerance;
-    // Accepted: [target, target + tolerance / 2]; the relaxation then compacts by ~1e-3 at most.
+    // Accepted: [target, target + tolerance / 2], on a packing at equilibrium: one still
+    // moving (the unbalanced force above max_unbalanced_force) may be collapsing through the
+    // band, and the relaxation would carry it on past the target (by 3e-3 on the paper's
+    // mixture, 3000 spheres, target 0.34). It is waited for, up to max_band_wait intervals.
     const Real band_bottom = params_.target_porosity;
+    const bool in_band = m_.porosity >= band_bottom && m_.porosity <= band_top;
+    if (in_band && m_.unbalanced_force >= params_.max_unbalanced_force &&
+        step - stage_start_ < max_band_wait * params_.lubrication_interval)
+      return;
+    stage_start_ = step;
     const bool overshot = m_.porosity < band_bottom && above_ && halvings_ < max_friction_halvings;
     if (m_.porosity <= band_top && !overshot) {
       // The material's friction comes back for the relaxation: it locks the structure (the
@@ -267,7 +367,9 @@ class Packer {
       stage_ = relaxation;
       result_.friction_angle = std::atan(mu_);
       spdlog::info("pack: porosity {:.4f} reached at step {} with friction {:.4g}; relaxing", m_.porosity, step, mu_);
-      mu_ = std::tan(material_.friction_angle);
+      // After a growth at a friction above the material's, the higher one stays: the lower
+      // would compact the packing past the target.
+      mu_ = std::max(mu_, std::tan(material_.friction_angle));
     } else if (overshot) {
       bisect_back(step);
     } else if (friction_exhausted_) {
@@ -276,8 +378,9 @@ class Packer {
       // stops, the result says the target is unreachable.
       if (last_porosity_ - m_.porosity < 0.25 * params_.porosity_tolerance) stage_ = relaxation;
     } else {
-      // Above the band: this packing is where a bisection would come back to.
-      above_ = FrictionPoint{e_.snapshot(), mu_, growth_factor_};
+      // Above the band and at equilibrium: this packing is where a bisection would come back
+      // to (one still moving may be collapsing, and would carry every friction past the band).
+      if (m_.unbalanced_force < params_.max_unbalanced_force) above_ = FrictionPoint{e_.snapshot(), mu_, growth_factor_, m_.porosity};
       if (mu_below_ >= 0.0) {
         ++halvings_;
         mu_ = 0.5 * (mu_ + mu_below_);
@@ -301,6 +404,7 @@ class Packer {
                  "(friction {:.4g})",
                  m_.porosity, step, mu_, params_.target_porosity, above_->engine.stepping.step_count, above_->mu);
     mu_below_ = mu_;
+    below_porosity_ = m_.porosity;
     e_ = dem::DemEngine::restore(above_->engine);
     growth_factor_ = above_->growth_factor;
     truncate_history(result_.history, e_.step_count());
@@ -330,11 +434,29 @@ class Packer {
                                     "frictionless, the packing stops at {:.4f} (stable, mean stress {:.4g} Pa)",
                                     params_.target_porosity, m_.porosity, m_.mean_stress)};
     }
+    const Real miss = m_.porosity - params_.target_porosity;
+    if (result_.status.ok() && std::abs(miss) > params_.porosity_tolerance) {
+      result_.status = {StatusCode::not_converged,
+                        fmt::format("pack: the packing ends at porosity {:.4f}, {} the target {} by more than "
+                                    "pack.porosity_tolerance = {} (friction at the end {:.4g} deg, {} friction "
+                                    "bisections)",
+                                    m_.porosity, miss > 0 ? "above" : "below", params_.target_porosity,
+                                    params_.porosity_tolerance, std::atan(mu_) * 180.0 / std::numbers::pi,
+                                    result_.friction_bisections)};
+      if (above_ && below_porosity_ >= 0.0)
+        result_.status.message += fmt::format(
+            ": the porosity falls off a step as the friction goes down (the packing collapses), from {:.4f} at "
+            "equilibrium with friction {:.4g} deg to {:.4f} with {:.4g} deg, and the target is inside the step: "
+            "choose a pack.target_porosity outside it",
+            above_->porosity, std::atan(above_->mu) * 180.0 / std::numbers::pi, below_porosity_,
+            std::atan(mu_below_) * 180.0 / std::numbers::pi);
+    }
     return std::move(result_);
   }
 
   const particles::Packing& cloud_;
   const particles::Material& material_;
+  const dem::DemParams& dem_params_;
   const PackParams& params_;
   Progress* progress_;
   dem::DemEngine e_;
@@ -346,14 +468,23 @@ class Packer {
   Real mu_;                            ///< Sphere-sphere friction coefficient now.
   Real growth_factor_ = 1.0;
   bool goal_reached_ = false;
+  bool relaxing_from_growth_ = false;  ///< Relaxation straight after growth (no lubrication).
   bool friction_exhausted_ = false;
   // The last settled lubrication state above the porosity band, the friction that compacted
   // below it (-1: none yet) and the halvings of the friction interval between the two so far
   // (going back, and stepping on from above; result.friction_bisections counts the former).
   std::optional<FrictionPoint> above_;
   Real mu_below_ = -1.0;
+  Real below_porosity_ = -1.0;  ///< Reached with mu_below_.
   int halvings_ = 0;
   Real last_porosity_ = 1.0;  ///< At the last settled lubrication check.
+  // The end of the growth at the material's friction when it compacted below the target (the
+  // packer then grew again at a higher friction), and every growth end below the band so far:
+  // (friction [deg], porosity).
+  std::optional<FrictionPoint> first_growth_;
+  dem::DemMeasures first_growth_measures_;
+  PackHistory first_growth_history_;
+  std::vector<std::pair<Real, Real>> growth_ends_;
   Stage stage_ = growth;
   std::int64_t stage_start_ = 0;
   dem::DemMeasures m_;

@@ -61,7 +61,14 @@ struct PackResult {
   /// Friction angle at which the target porosity was reached [rad]; the packing itself ends at
   /// the material's friction (restored for the relaxation) unless the target was unreachable.
   Real friction_angle = 0.0;
-  std::int64_t steps = 0;
+  /// Friction angle of the growth that made this packing [rad]: the material's, or 60 deg when
+  /// growth at the material's compacted below the target and the packer grew again.
+  Real growth_friction_angle = 0.0;
+  /// Porosity at the end of the growth at the material's friction when a second growth followed
+  /// [-]; -1 when there was one growth.
+  Real first_growth_porosity = -1.0;
+  std::int64_t steps = 0;              ///< Of the trajectory that made the packing.
+  std::int64_t steps_discarded = 0;    ///< Of a first growth given up for a looser one.
   std::int64_t rebuilds = 0;
   /// Times growth went back after a crushed sphere (each halving the growth rate).
   int growth_backoffs = 0;

@@ -32,7 +32,7 @@ cloud:
   n: 300
   seed: 4
 pack:
-  target_porosity: 0.47
+  target_porosity: 0.45   # growth at 30 deg ends at 0.459, lubrication goes on from there
 output:
   directory: out
   name: small
@@ -120,14 +120,14 @@ YAML
     contains "history/"; contains "unbalanced_force" ;;
   pack_unreachable_porosity)
     small_case
-    sed -i 's/target_porosity: 0.47/target_porosity: 0.2/' small.yaml
+    sed -i 's/target_porosity: 0.45 /target_porosity: 0.2 /' small.yaml
     run_p2f 1 pack small.yaml -o p.h5
     contains "the target porosity 0.2 is unreachable"
     [ -s p.h5 ] || fail "the densest packing reached was not written" ;;
   pack_backs_off_crushed_sphere)
     # The paper's mixture at 50 kPa (sigma / E = 5e-3): by step 80 a fine sphere is crushed
     # between two coarse ones. Growth goes back at half the rate, and the report and the log say so.
-    sed -e 's|@N@|2000|; s|@M@|0.5|; s|@TARGET@|0.40|; s|@THREADS@|1|; s|@SEED@|1|; s|@SAFETY@|0.5|' \
+    sed -e 's|@N@|2000|; s|@M@|0.5|; s|@TARGET@|0.335|; s|@THREADS@|1|; s|@SEED@|1|; s|@SAFETY@|0.5|' \
         -e 's|@OUTDIR@|.|; s|@NAME@|p|; s|target_stress: 10 kPa|target_stress: 50 kPa|' \
         "$src/benchmarks/pack/case.yaml.in" > crush.yaml
     run_p2f 0 pack crush.yaml -o p.h5
@@ -149,15 +149,20 @@ YAML
     true ;;
   config_example)
     # One file of config/ (the 4th argument) runs, shortened to a few hundred spheres: validate,
-    # pack, and run when it has stages. (400 spheres jam looser than the full sample: the target
-    # is relaxed to 0.47; a periodic cell of the paper's mixture needs ~2 000 to be over twice a
-    # coarse diameter, one of equal beads 500.) Coupled and seepage stages run 1 ms of simulated
-    # time, shear stages to a strain of 0.01.
+    # pack, and run when it has stages. (A periodic cell of the paper's mixture needs ~2 000 to
+    # be over twice a coarse diameter, one of equal beads 500. Small samples jam looser than
+    # the full ones, so the target is one a little below where growth at 30 deg ends for each:
+    # 400 equal beads between walls 0.475-0.479, 500 in a periodic cell 0.429, 400 of the
+    # paper's mixture between walls 0.378, 2 000 in a periodic cell 0.316.) Coupled and seepage
+    # stages run 1 ms of simulated time, shear stages to a strain of 0.01.
     f=$4
-    n=400
-    if grep -q '^  periodic: \[' "$f"; then n=500; grep -q 'kind: bidisperse' "$f" && n=2000; fi
+    n=400 target=0.47
+    grep -q 'kind: bidisperse' "$f" && target=0.37
+    if grep -q '^  periodic: \[' "$f"; then
+      n=500 target=0.42; grep -q 'kind: bidisperse' "$f" && n=2000 target=0.31
+    fi
     sed -e "s/^\(  n:\) *[0-9]*/\1 $n/" -e 's/^\(  directory:\).*/\1 out/' \
-        -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.47/' -e 's/^\(    duration:\).*/\1 1 ms/' \
+        -e "s/^\(  target_porosity:\) *[0-9.]*/\1 $target/" -e 's/^\(    duration:\).*/\1 1 ms/' \
         -e 's/^\(    strain:\).*/\1 0.01/' "$f" > short.yaml
     run_p2f 0 validate short.yaml
     run_p2f 0 pack short.yaml -o "p_$(basename "$f" .yaml).h5"
@@ -269,7 +274,7 @@ PY
         -e 's/^output:/output:\n  checkpoint_interval: 100/' "$src"/config/injection.yaml > case.yaml
     small_case; mv small.yaml pack.yaml
     printf 'psd:\n  kind: monodisperse\n  diameter: 1 mm\ncloud:\n  n: 12\n  porosity: 0.85\n  seed: 1\n'\
-'pack:\n  target_porosity: 0.6\noutput:\n  directory: .\n  name: tiny\n' > tiny.yaml
+'pack:\n  target_porosity: 0.54\noutput:\n  directory: .\n  name: tiny\n' > tiny.yaml
     run_p2f 0 pack tiny.yaml -o packing.h5
     cp packing.h5 file.h5
     awk '/^## The program/{f=1} f&&/^```/{n++; if(n==2) exit; next} f&&n==1' "$src/README.md" \

@@ -45,6 +45,11 @@ std::string pack_report(const packing::PackResult& r, const particles::Packing& 
   row("cloud porosity", fmt::format("{:.4f}", particles::porosity(cloud)));
   row("growth factor", fmt::format("{:.5f} (final radius / cloud radius; the packing is scaled back to the PSD)",
                                    r.growth_factor));
+  if (r.first_growth_porosity >= 0)
+    row("growth friction", fmt::format("{:.4g} deg (growth at the material's friction ended at porosity {:.4f}, "
+                                       "below the target; the other growth's {} steps discarded)",
+                                       r.growth_friction_angle * 180.0 / std::numbers::pi, r.first_growth_porosity,
+                                       r.steps_discarded));
   row("friction at target", fmt::format("{:.3f} deg (tan = {:.4g})", r.friction_angle * 180.0 / std::numbers::pi,
                                         std::tan(r.friction_angle)));
   row("mean stress", fmt::format("{:.5g} Pa (walls {:.5g} .. {:.5g} Pa)", m.mean_stress,

@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numbers>
+
+#include <fmt/format.h>
 
 using namespace p2f;
 using Catch::Detail::Approx;
@@ -131,7 +134,7 @@ TEST_CASE("pack: a sphere crushed during growth sends growth back at half the ra
   // overlap limit). Without the back-off the packing stops there as unstable.
   const particles::Packing c = cloud(2000, 0.5);
   packing::PackParams p;
-  p.target_porosity = 0.40;  // reached by growth alone: the test is about growth
+  p.target_porosity = 0.335;  // growth ends at 0.342: the test is about growth
   p.target_stress = 5e4;
   const packing::PackResult r = packing::pack(c, particles::Material{}, dem::DemParams{}, p);
   INFO(r.status.message);
@@ -180,4 +183,57 @@ TEST_CASE("pack: a friction step that compacts past the target is undone and the
     CHECK(std::adjacent_find(steps.begin(), steps.end()) == steps.end());
   }
   CHECK(bisected > 0);
+}
+
+TEST_CASE("pack: targets from the densest to the loosest of the paper's mixture are met or refused with what is reachable",
+          "[pack][slow]") {
+  // The main job's sample (3000 spheres, M = 0.3, 10 kPa): growth at the material's 30 deg
+  // ends at porosity ~0.347, frictionless lubrication goes below 0.28, growth at 60 deg ends
+  // at ~0.36-0.37. Every target is either met within pack.porosity_tolerance (0.002, the
+  // packer's own acceptance) or refused, with the packing written and the reason named.
+  const particles::Packing c = cloud(3000, 0.3);
+  const Real tol = packing::PackParams{}.porosity_tolerance;
+  int met = 0, met_looser_than_growth = 0, refused_dense = 0, refused_loose = 0;
+  Real first_growth = -1.0;
+  for (Real target : {0.22, 0.28, 0.32, 0.34, 0.355, 0.362, 0.365, 0.38}) {
+    dem::DemParams d;
+    d.threads = 1;
+    packing::PackParams p;
+    p.target_porosity = target;
+    const packing::PackResult r = packing::pack(c, particles::Material{}, d, p);
+    const Real n = particles::porosity(r.packing);
+    INFO("target " << target << ": porosity " << n << ", " << r.status.message);
+    CHECK(r.final_measures.unbalanced_force < 0.01);  // whatever the outcome, a stable packing
+    if (r.first_growth_porosity >= 0.0) first_growth = r.first_growth_porosity;
+    if (r.status.ok()) {
+      CHECK(n == Approx(target).margin(tol));
+      ++met;
+      if (r.first_growth_porosity >= 0.0) {
+        // Looser than growth at the material's friction: the packer grew again at 60 deg.
+        CHECK(r.growth_friction_angle == Approx(std::numbers::pi / 3));
+        CHECK(r.first_growth_porosity < target);
+        ++met_looser_than_growth;
+      }
+      continue;
+    }
+    REQUIRE(r.status.code == StatusCode::not_converged);
+    CHECK_THAT(r.status.message, Catch::Contains(fmt::format("{}", target)));
+    if (r.status.message.find("is unreachable") != std::string::npos) {
+      CHECK(n > target + tol);  // denser than frictionless is not reached: n is what was
+      CHECK(r.friction_angle == 0.0);
+      ++refused_dense;
+    } else if (r.status.message.find("looser than growth reaches") != std::string::npos) {
+      CHECK(n < target - tol);
+      CHECK_THAT(r.status.message, Catch::Contains(fmt::format("<= {:.3f}", std::floor(1000.0 * n) / 1000.0)));
+      ++refused_loose;
+    } else {
+      // A target inside a collapse of the packing: the message gives the step around it.
+      CHECK_THAT(r.status.message, Catch::Contains("falls off a step") && Catch::Contains("outside it"));
+    }
+  }
+  CHECK(refused_dense == 1);  // 0.22
+  CHECK(refused_loose == 1);  // 0.38
+  CHECK(met >= 4);            // 0.28, 0.32, 0.34 and one above the first growth at least
+  CHECK(met_looser_than_growth >= 1);
+  CHECK(first_growth == Approx(0.347).margin(0.005));
 }
