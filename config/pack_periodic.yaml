@@ -35,7 +35,7 @@ dem:
   gravity: [0, 0, 0]            # none along a periodic axis
 
 pack:
-  target_porosity: 0.29         # growth alone reaches ~0.30 without walls (0.35 with them)
+  target_porosity: 0.28         # growth alone ends at 0.310 without walls (0.35 with them); 0.29-0.30 lies in a collapse (refused)
   target_stress: 10 kPa
   friction_factor: 0.95
   lubrication_interval: 300

@@ -447,7 +447,7 @@ class Packer {
         result_.status.message += fmt::format(
             ": the porosity falls off a step as the friction goes down (the packing collapses), from {:.4f} at "
             "equilibrium with friction {:.4g} deg to {:.4f} with {:.4g} deg, and the target is inside the step: "
-            "choose a pack.target_porosity outside it",
+            "choose a pack.target_porosity outside it, or a wider pack.porosity_tolerance",
             above_->porosity, std::atan(above_->mu) * 180.0 / std::numbers::pi, below_porosity_,
             std::atan(mu_below_) * 180.0 / std::numbers::pi);
     }

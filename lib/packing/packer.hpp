@@ -19,6 +19,12 @@
 ///    and the packing relaxes until the stress is within 1 % of the goal and the unbalanced force
 ///    is below max_unbalanced_force. If the friction has reached zero and the porosity is still above the
 ///    target, the packing relaxes and the result says the target is unreachable.
+/// When growth at the material's friction already ends (or relaxes) below the target, the packer
+/// grows again from the cloud at 60 deg and lubricates from there; when that too is below, the
+/// target is refused (not_converged) with the porosity of both growths, the looser packing kept.
+/// A packing in the band is accepted at equilibrium only, and a relaxed packing further than
+/// porosity_tolerance from the target is refused whatever the path, so no result misses its
+/// target silently.
 /// If a sphere is crushed during growth (the DEM reports an overlap beyond its limit: a fine
 /// sphere caught between growing coarse ones, which the mean stress does not see), growth goes
 /// back to a snapshot taken before (at most 400 steps earlier) and goes on at half the rate, up
@@ -53,7 +59,8 @@ struct PackResult {
   particles::Packing packing;    ///< At the PSD's scale, walls at the final box.
   PackHistory history;
   /// ok; not_converged when the target porosity is unreachable (the packing is then the
-  /// densest one reached, frictionless and stable) or max_steps ran out; unstable when the DEM
+  /// densest one reached, frictionless and stable, or the loosest growth), when the relaxed
+  /// porosity misses the target by more than the tolerance, or max_steps ran out; unstable when the DEM
   /// diverged. The packing is the state reached in every case.
   Status status;
   dem::DemMeasures final_measures;  ///< Of the packing before the homothetic scaling.

@@ -269,12 +269,12 @@ PY
     # Every command of the README's command list runs as written, on small inputs standing in
     # for its placeholder files (case.yaml, pack.yaml, packing.h5, x_checkpoint.h5, file.h5).
     sed -e 's/^\(  n:\) *[0-9]*/\1 60/' -e 's/^\(  porosity:\) *[0-9.]*/\1 0.8/' \
-        -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.5/' -e 's/^\(    duration:\).*/\1 0.2 ms/' \
+        -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.51/' -e 's/^\(    duration:\).*/\1 0.2 ms/' \
         -e 's/^\(  name:\).*/\1 x/' -e 's/^\(  directory:\).*/\1 ./' \
         -e 's/^output:/output:\n  checkpoint_interval: 100/' "$src"/config/injection.yaml > case.yaml
     small_case; mv small.yaml pack.yaml
     printf 'psd:\n  kind: monodisperse\n  diameter: 1 mm\ncloud:\n  n: 12\n  porosity: 0.85\n  seed: 1\n'\
-'pack:\n  target_porosity: 0.54\noutput:\n  directory: .\n  name: tiny\n' > tiny.yaml
+'pack:\n  target_porosity: 0.549\noutput:\n  directory: .\n  name: tiny\n' > tiny.yaml
     run_p2f 0 pack tiny.yaml -o packing.h5
     cp packing.h5 file.h5
     awk '/^## The program/{f=1} f&&/^```/{n++; if(n==2) exit; next} f&&n==1' "$src/README.md" \
