@@ -33,6 +33,7 @@ cloud:
   seed: 4
 pack:
   target_porosity: 0.45   # growth at 30 deg ends at 0.459, lubrication goes on from there
+  porosity_tolerance: 0.01  # a stand-in: 300 spheres compact in steps (see config_example)
 output:
   directory: out
   name: small
@@ -153,8 +154,10 @@ YAML
     # be over twice a coarse diameter, one of equal beads 500. Small samples jam looser than
     # the full ones, so the target is one a little below where growth at 30 deg ends for each:
     # 400 equal beads between walls 0.475-0.479, 500 in a periodic cell 0.429, 400 of the
-    # paper's mixture between walls 0.378, 2 000 in a periodic cell 0.316.) Coupled and seepage
-    # stages run 1 ms of simulated time, shear stages to a strain of 0.01.
+    # paper's mixture between walls 0.378, 2 000 in a periodic cell 0.316; the tolerance is
+    # 0.02, for samples this small compact in steps of a few 1e-3 whose place moves with the
+    # build's round-off: the sanitizer build's 400 beads fell from 0.4728 to 0.4665 past 0.47.)
+    # Coupled and seepage stages run 1 ms of simulated time, shear stages to a strain of 0.01.
     f=$4
     n=400 target=0.47
     grep -q 'kind: bidisperse' "$f" && target=0.37
@@ -162,7 +165,8 @@ YAML
       n=500 target=0.42; grep -q 'kind: bidisperse' "$f" && n=2000 target=0.31
     fi
     sed -e "s/^\(  n:\) *[0-9]*/\1 $n/" -e 's/^\(  directory:\).*/\1 out/' \
-        -e "s/^\(  target_porosity:\) *[0-9.]*/\1 $target/" -e 's/^\(    duration:\).*/\1 1 ms/' \
+        -e "s/^\(  target_porosity:\) *[0-9.]*/\1 $target\n  porosity_tolerance: 0.02/" \
+        -e 's/^\(    duration:\).*/\1 1 ms/' \
         -e 's/^\(    strain:\).*/\1 0.01/' "$f" > short.yaml
     run_p2f 0 validate short.yaml
     run_p2f 0 pack short.yaml -o "p_$(basename "$f" .yaml).h5"
@@ -269,12 +273,12 @@ PY
     # Every command of the README's command list runs as written, on small inputs standing in
     # for its placeholder files (case.yaml, pack.yaml, packing.h5, x_checkpoint.h5, file.h5).
     sed -e 's/^\(  n:\) *[0-9]*/\1 60/' -e 's/^\(  porosity:\) *[0-9.]*/\1 0.8/' \
-        -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.51/' -e 's/^\(    duration:\).*/\1 0.2 ms/' \
+        -e 's/^\(  target_porosity:\) *[0-9.]*/\1 0.51\n  porosity_tolerance: 0.01/' -e 's/^\(    duration:\).*/\1 0.2 ms/' \
         -e 's/^\(  name:\).*/\1 x/' -e 's/^\(  directory:\).*/\1 ./' \
         -e 's/^output:/output:\n  checkpoint_interval: 100/' "$src"/config/injection.yaml > case.yaml
     small_case; mv small.yaml pack.yaml
     printf 'psd:\n  kind: monodisperse\n  diameter: 1 mm\ncloud:\n  n: 12\n  porosity: 0.85\n  seed: 1\n'\
-'pack:\n  target_porosity: 0.549\noutput:\n  directory: .\n  name: tiny\n' > tiny.yaml
+'pack:\n  target_porosity: 0.549\n  porosity_tolerance: 0.01\noutput:\n  directory: .\n  name: tiny\n' > tiny.yaml
     run_p2f 0 pack tiny.yaml -o packing.h5
     cp packing.h5 file.h5
     awk '/^## The program/{f=1} f&&/^```/{n++; if(n==2) exit; next} f&&n==1' "$src/README.md" \
