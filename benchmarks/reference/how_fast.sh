@@ -19,7 +19,9 @@
 #           and yade -jT for T in TERZAGHI_THREADS. Engine: the coupled phase of each.
 #
 # Environment: ROUNDS (3), OUT (benchmarks/results), P2F (build/apps/pore2field/pore2field),
-# BENCH (build/benchmarks/perm/bench_perm), PERM_NS ("5000 50000 200000"), PACK_N (5000),
+# BENCH (build/benchmarks/perm/bench_perm), PERM_NS ("5000 50000 200000": bench_perm's dense
+# packings, made once into $OUT/packings/bi_N.txt), PERM_FILES (more `x y z r` packings with
+# their `# box` line, e.g. the study's build/study_runs/fig9_20000_s1.txt), PACK_N (5000),
 # PACK_THREADS ("1 2"), TERZAGHI_THREADS ("1 2"), WORK (/tmp/p2f_how_fast).
 # Appends to $OUT/how_fast.csv: date,row,case,code,threads,round,process_s,engine_s,result,load
 set -euo pipefail
@@ -41,30 +43,38 @@ load() { cut -d' ' -f1 /proc/loadavg; }
 timed() { local f=$1; shift; /usr/bin/time -f "%e" -o "$f" "$@"; }
 row() { echo "$day,$*,$(load)" | tee -a "$csv"; }
 
-perm_p2f() {  # <n> <round>
-  local txt=$out/packings/bi_$1.txt
+perm_p2f() {  # <packing file> <round>
+  local txt=$1 name
+  name=$(basename "$1" .txt)
   OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 timed "$work/t" "$p2f" -q perm "$txt" --axis z --json > "$work/perm.json"
-  /usr/bin/python3 - "$work/perm.json" "$(cat "$work/t")" "$1" "$2" > "$work/line" <<'PY'
+  /usr/bin/python3 - "$work/perm.json" "$(cat "$work/t")" "$name" "$2" > "$work/line" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
 engine = sum(v for k, v in j['times'].items() if k != 'read')
-print(f"perm,bi_{sys.argv[3]},pore2field,1,{sys.argv[4]},{sys.argv[2]},{engine:.4f},{j['axes'][0]['K']:.10e}")
+print(f"perm,{sys.argv[3]},pore2field,1,{sys.argv[4]},{sys.argv[2]},{engine:.4f},{j['axes'][0]['K']:.10e}")
 PY
   row "$(cat "$work/line")"
 }
-perm_yade() {  # <n> <round>
-  local txt=$out/packings/bi_$1.txt line
+perm_yade() {  # <packing file> <round>
+  local txt=$1 line name
+  name=$(basename "$1" .txt)
   OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 timed "$work/t" yade -j1 -n -x "$root/benchmarks/reference/yade_perm.py" \
     "$txt" z 0 > "$work/yade.out" 2>&1
   line=$(grep '^yade_perm' "$work/yade.out") || { tail -20 "$work/yade.out" >&2; exit 1; }
   read -r _ _ k _ _ secs <<< "$line"
-  row "perm,bi_$1,yade,1,$2,$(cat "$work/t"),$secs,$k"
+  row "perm,$name,yade,1,$2,$(cat "$work/t"),$secs,$k"
 }
 run_perm() {
-  for n in ${PERM_NS:-5000 50000 200000}; do
-    [ -s "$out/packings/bi_$n.txt" ] || "$bench" bi "$n" 1 auto "$out/packings/bi_$n.txt" > /dev/null
+  local files=() f
+  for n in ${PERM_NS-5000 50000 200000}; do
+    f=$out/packings/bi_$n.txt
+    [ -s "$f" ] || "$bench" bi "$n" 1 auto "$f" > /dev/null
+    files+=("$f")
+  done
+  for f in ${PERM_FILES:-}; do files+=("$f"); done
+  for f in "${files[@]}"; do
     for r in $(seq 1 "$rounds"); do
-      if [ $((r % 2)) = 1 ]; then perm_p2f "$n" "$r"; perm_yade "$n" "$r"; else perm_yade "$n" "$r"; perm_p2f "$n" "$r"; fi
+      if [ $((r % 2)) = 1 ]; then perm_p2f "$f" "$r"; perm_yade "$f" "$r"; else perm_yade "$f" "$r"; perm_p2f "$f" "$r"; fi
     done
   done
 }

@@ -104,12 +104,14 @@ class TextParser {
   void format_line(std::string_view line, std::size_t word);
   void periodic_line(std::string_view line, std::size_t word);
   void shear_line(std::string_view line, std::size_t word);
+  void check_centres_in_box() const;
 
   const std::string& name_;
   int line_ = 0;
   particles::Packing packing_;
   std::optional<Box> box_;
   int box_line_ = 0;
+  std::vector<int> sphere_lines_;  ///< The line of each sphere, for errors found at the end.
   std::size_t first_column_ = 0;  ///< Column of x (1 after a `#format id_x_y_z_r...` line).
 };
 
@@ -164,6 +166,7 @@ void TextParser::sphere_line(std::string_view line) {
   for (std::size_t k = 0; k < 4; ++k) v[k] = number(t.items[k + c0], keys[k]);
   if (!(v[3] > 0)) throw input_error(at(t.items[3 + c0].pos), "r", shown(t.items[3 + c0].text), "must be > 0");
   packing_.spheres.add(Vec3(v[0], v[1], v[2]), v[3]);
+  sphere_lines_.push_back(line_);
 }
 
 void TextParser::parse_line(std::string_view line, int number) {
@@ -240,6 +243,21 @@ void TextParser::format_line(std::string_view line, std::size_t word) {
                       "id_x_y_z_r_matId");
 }
 
+/// Every centre inside the given box along its walled axes (a periodic axis wraps centres), checked
+/// once the whole file is read: the box and periodic lines may come after the spheres.
+void TextParser::check_centres_in_box() const {
+  static constexpr std::array<const char*, 3> keys{"x", "y", "z"};
+  const auto& s = packing_.spheres;
+  for (std::size_t i = 0; i < s.n(); ++i)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double x = s.position[i][k];
+      if (!packing_.periodic[k] && (x < box_->lo[k] || x > box_->hi[k]))
+        throw input_error({name_, sphere_lines_[i]}, keys[k], fmt::format("{:.17g}", x),
+                          fmt::format("a sphere's centre must lie in the box: {} in [{:.17g}, {:.17g}] (line {})",
+                                      keys[k], box_->lo[k], box_->hi[k], box_line_));
+    }
+}
+
 particles::Packing TextParser::finish() {
   if (packing_.shear_gradient >= 0 && !(packing_.periodic[static_cast<std::size_t>(packing_.shear_flow)] &&
                                         packing_.periodic[static_cast<std::size_t>(packing_.shear_gradient)]))
@@ -250,6 +268,7 @@ particles::Packing TextParser::finish() {
                       "contains no sphere (expected lines 'x y z r', '#' comments, an optional "
                       "'# box xmin ymin zmin xmax ymax zmax' line)");
   if (box_) {
+    check_centres_in_box();
     packing_.box = *box_;
     return std::move(packing_);
   }

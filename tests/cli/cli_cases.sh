@@ -753,6 +753,38 @@ assert abs(ka - kb) <= 1e-9 * abs(ka), (ka, kb)
     printf '# box 0 0 0 4 4 4\n1 1 1 0.5\n3 3 x 0.5\n' > s.txt
     run_p2f 2 perm s.txt
     contains "s.txt:3:5" ;;
+  perm_degenerate_packings)
+    # The hand-made degenerate packings of data/degenerate: each file's '# expect:' line says
+    # exit 0 (every axis: K finite and > 0, mass balance below 1e-9, the unit tests' bound; and
+    # the counts it names) or exit 2 with the message's text (file, line:column, key, value, rule).
+    n=0
+    for f in "$src"/data/degenerate/*.txt; do
+      name=$(basename "$f"); n=$((n + 1))
+      expect=$(sed -n 's/^# expect: //p' "$f")
+      [ -n "$expect" ] || fail "$name has no '# expect:' line"
+      if [ "${expect%% *}" = 0 ]; then
+        out=$("$bin" -q perm "$f" --axis all --json 2> "$work/stderr") || fail "$name: exit $?: $(cat "$work/stderr")"
+        /usr/bin/python3 - "$out" "$expect" <<'PY' || fail "$name: $out"
+import json, math, sys
+d = json.loads(sys.argv[1])
+assert len(d['axes']) == 3, d['axes']
+for a in d['axes']:
+    assert math.isfinite(a['K']) and a['K'] > 0, a
+    assert a['mass_balance'] < 1e-9, a
+for rule in sys.argv[2].split()[1:]:
+    if '>=' in rule:
+        k, v = rule.split('>=')
+        assert all(a[k] >= int(v) for a in d['axes']), (rule, d['axes'])
+    else:
+        k, v = rule.split('=')
+        assert d[k] == int(v), (rule, d[k])
+PY
+      else
+        run_p2f 2 perm "$f"
+        contains "$name${expect#2 }"
+      fi
+    done
+    [ "$n" -ge 17 ] || fail "found $n degenerate packings in $src/data/degenerate, expected 17" ;;
   progress_bar_on_terminal)
     small_case
     # `script` gives the program a terminal: the bar (with rate and ETA) is drawn there.

@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <functional>
@@ -50,7 +51,9 @@ particles::Packing random_packing(std::mt19937_64& rng, std::size_t n) {
   std::vector<ParticleId> order(ids.begin(), ids.end());
   std::shuffle(order.begin(), order.end(), rng);
   for (ParticleId id : order) {
-    const Vec3 c(extreme(rng, -323, 297, false), extreme(rng, -323, 297, false),
+    // Centres in the box (a reader refuses one outside it): y from the box's denormal floor up.
+    const Vec3 c(extreme(rng, -323, 297, false),
+                 std::max(std::abs(extreme(rng, -323, 297, false)), p.box.lo.y()),
                  extreme(rng, -323, 297, false));
     p.spheres.add(c, extreme(rng, -323, 9, true), 0.0, id);
   }
