@@ -231,6 +231,7 @@ class Packer {
           saved_.back().engine.stepping.step_count + growth_snapshot_interval / 2 <= failed_at ? saved_.size() - 1 : 0;
       GrowthSnapshot& g = saved_[back];
       spdlog::warn("pack: {}; growth goes back to step {} at half the rate", s.message, g.engine.stepping.step_count);
+      result_.steps_discarded += failed_at - g.engine.stepping.step_count;
       e_ = dem::DemEngine::restore(g.engine);
       growth_factor_ = g.growth_factor;
       goal_reached_ = g.goal_reached;
@@ -291,7 +292,8 @@ class Packer {
     // Refused: the packing kept is the loosest of the growths (a grown packing at a high
     // friction is not always looser: the outcome scatters by a few 1e-3).
     if (first_growth_ && first_growth_measures_.porosity > m_.porosity) {
-      result_.steps_discarded = e_.step_count();
+      // The second growth is undone; the first, counted as undone when it was left, is kept.
+      result_.steps_discarded += e_.step_count() - first_growth_->engine.stepping.step_count;
       e_ = dem::DemEngine::restore(first_growth_->engine);
       mu_ = first_growth_->mu;
       growth_factor_ = first_growth_->growth_factor;
@@ -405,6 +407,7 @@ class Packer {
                  m_.porosity, step, mu_, params_.target_porosity, above_->engine.stepping.step_count, above_->mu);
     mu_below_ = mu_;
     below_porosity_ = m_.porosity;
+    result_.steps_discarded += step - above_->engine.stepping.step_count;
     e_ = dem::DemEngine::restore(above_->engine);
     growth_factor_ = above_->growth_factor;
     truncate_history(result_.history, e_.step_count());

@@ -75,7 +75,10 @@ struct PackResult {
   /// [-]; -1 when there was one growth.
   Real first_growth_porosity = -1.0;
   std::int64_t steps = 0;              ///< Of the trajectory that made the packing.
-  std::int64_t steps_discarded = 0;    ///< Of a first growth given up for a looser one.
+  /// Steps run and then undone: a first growth given up for a looser one, growth gone back
+  /// after a crushed sphere, lubrication past the band undone by a friction bisection. The work
+  /// done is steps + steps_discarded.
+  std::int64_t steps_discarded = 0;
   std::int64_t rebuilds = 0;
   /// Times growth went back after a crushed sphere (each halving the growth rate).
   int growth_backoffs = 0;

@@ -47,9 +47,8 @@ std::string pack_report(const packing::PackResult& r, const particles::Packing& 
                                    r.growth_factor));
   if (r.first_growth_porosity >= 0)
     row("growth friction", fmt::format("{:.4g} deg (growth at the material's friction ended at porosity {:.4f}, "
-                                       "below the target; the other growth's {} steps discarded)",
-                                       r.growth_friction_angle * 180.0 / std::numbers::pi, r.first_growth_porosity,
-                                       r.steps_discarded));
+                                       "below the target)",
+                                       r.growth_friction_angle * 180.0 / std::numbers::pi, r.first_growth_porosity));
   row("friction at target", fmt::format("{:.3f} deg (tan = {:.4g})", r.friction_angle * 180.0 / std::numbers::pi,
                                         std::tan(r.friction_angle)));
   row("mean stress", fmt::format("{:.5g} Pa (walls {:.5g} .. {:.5g} Pa)", m.mean_stress,
@@ -59,12 +58,17 @@ std::string pack_report(const packing::PackResult& r, const particles::Packing& 
   row("coordination", fmt::format("{:.3f} (mechanical {:.3f})", m.coordination, m.mechanical_coordination));
   row("largest overlap", fmt::format("{:.3g} x the smaller radius", m.max_overlap_ratio));
   row("steps", fmt::format("{} ({} neighbour rebuilds)", r.steps, r.rebuilds));
+  if (r.steps_discarded > 0)
+    row("steps undone", fmt::format("{} more were run and undone ({} friction bisections, {} growth back-offs{})",
+                                    r.steps_discarded, r.friction_bisections, r.growth_backoffs,
+                                    r.first_growth_porosity >= 0 ? ", a growth given up" : ""));
   if (r.growth_backoffs > 0) {
     row("growth back-offs", fmt::format("{} (a sphere was crushed during growth; growth went back and the rate is x {:g})",
                                         r.growth_backoffs, r.growth_rate_scale()));
   }
-  row("packing time", fmt::format("{:.2f} s ({:.3g} particle-steps/s)", r.wall_seconds,
-                                  static_cast<double>(r.steps) * static_cast<double>(cloud.spheres.n()) / r.wall_seconds));
+  row("packing time", fmt::format("{:.2f} s ({:.3g} particle-steps/s, the undone steps included)", r.wall_seconds,
+                                  static_cast<double>(r.steps + r.steps_discarded) *
+                                      static_cast<double>(cloud.spheres.n()) / r.wall_seconds));
   return out;
 }
 

@@ -141,6 +141,7 @@ TEST_CASE("pack: a sphere crushed during growth sends growth back at half the ra
   REQUIRE(r.status.ok());
   CHECK(r.growth_backoffs >= 1);
   CHECK(r.growth_backoffs <= 4);
+  CHECK(r.steps_discarded > 0);  // the attempts gone back from
   CHECK(r.final_measures.mean_stress == Approx(5e4).epsilon(0.01));
   // Overlaps scale with sigma / E: 5 x the 10 kPa test's, below the DEM's limit of 0.5.
   CHECK(r.final_measures.max_overlap_ratio < 0.5);
@@ -176,6 +177,9 @@ TEST_CASE("pack: a friction step that compacts past the target is undone and the
     INFO("friction factor " << factor << ": " << r.status.message);
     REQUIRE(r.status.ok());
     bisected += r.friction_bisections > 0;
+    // Every step undone is counted (the report's work and rate include them), and only those.
+    const bool went_back = r.friction_bisections > 0 || r.growth_backoffs > 0 || r.first_growth_porosity >= 0;
+    CHECK((r.steps_discarded > 0) == went_back);
     CHECK(particles::porosity(r.packing) == Approx(p.target_porosity).margin(0.002));
     // The history goes back with the packer: its steps stay increasing.
     const std::vector<double>& steps = r.history.at("step");
