@@ -53,12 +53,12 @@ def main():
               f'| {min(yp):.2f} / {st.median(yp):.2f} | {min(ye):.2f} / {st.median(ye):.2f} '
               f'| **{ratio(pp, yp):.2f} x**, {ratio(pe, ye):.2f} x | {pair(pp, yp):.2f} x, {pair(pe, ye):.2f} x '
               f'| {res_p[0]:.6g} / {res_y[0]:.6g} | {min(loads):.2f}-{max(loads):.2f} |')
-        plot.append((f'{key[0]} {key[1]}\n{key[2]} thread{"s" if key[2] > 1 else ""}', ratio(pp, yp), ratio(pe, ye)))
+        plot.append((f'{key[0]}\n{key[1]}\n{key[2]} thread{"s" if key[2] > 1 else ""}', ratio(pp, yp), ratio(pe, ye)))
     if a.plot and plot:
         import matplotlib
         matplotlib.use('Agg')
         import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(max(6, 1.3 * len(plot)), 4))
+        fig, ax = plt.subplots(figsize=(max(6, 1.8 * len(plot)), 4.5))
         x = range(len(plot))
         ax.bar([i - 0.2 for i in x], [q[1] for q in plot], 0.4, label='whole process')
         ax.bar([i + 0.2 for i in x], [q[2] for q in plot], 0.4, label='inside the engine')
