@@ -59,6 +59,7 @@ for c, rs in cases.items():
                         t_pfv=float(P["process_s"]), K_kc=float(P["kozeny_carman_K"]), K_vdh=float(P["van_der_hoef_K"]),
                         finest_change=abs(k3 - k2) / k3, K_inf1=K_inf1))
 
+summary.sort(key=lambda s: (s["n"], s["M"]))
 print("| packing | spheres | M | porosity | LBM K at R = ... [m^2] | K_inf (extrapolation) | first-order K_inf | PFV / K_inf | LBM finest / K_inf | Kozeny-Carman / K_inf | van der Hoef / K_inf | PFV s | LBM finest s |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for s in summary:
@@ -67,7 +68,7 @@ for s in summary:
           f"{s['K_inf1']:.3e} | {s['K_pfv'] / s['K_inf']:.3f} | {s['K'][-1] / s['K_inf']:.3f} | {s['K_kc'] / s['K_inf']:.3f} | "
           f"{s['K_vdh'] / s['K_inf']:.3f} | {s['t_pfv']:.2f} | {s['times'][-1]:.0f} |")
 
-fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.3))
+fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(16.5, 4.6))
 for i, s in enumerate(summary):
     col = f"C{i}"
     inv = [1 / r for r in s["R"]]
@@ -79,6 +80,24 @@ for i, s in enumerate(summary):
     a2.plot([s["t_pfv"]], [err(s["K_pfv"])], "s", color=col, ms=9, mfc="none")
     a2.plot([1e-3], [err(s["K_kc"])], "^", color=col, mfc="none")
     a2.plot([1e-3], [err(s["K_vdh"])], "v", color=col, mfc="none")
+# Against the fine mass ratio: each model's K over the truth, the bar reaching its ratio to the
+# first-order truth (how far the truth could move); filled markers the 1 000-sphere series.
+for name, key, mk, dx in (("PFV", "K_pfv", "s", -0.012), ("Kozeny-Carman", "K_kc", "^", 0.0), ("van der Hoef", "K_vdh", "v", 0.012)):
+    for series, fill in ((lambda s: s["n"] == 1000, True), (lambda s: s["n"] != 1000, False)):
+        pts = [s for s in summary if series(s)]
+        if not pts:
+            continue
+        x = [s["M"] + dx for s in pts]
+        y = [s[key] / s["K_inf"] for s in pts]
+        hi = [s[key] / s["K_inf1"] - s[key] / s["K_inf"] for s in pts]
+        a3.errorbar(x, y, yerr=[[0] * len(pts), hi], fmt=mk, color={"s": "C3", "^": "C0", "v": "C2"}[mk],
+                    mfc=None if fill else "none", capsize=2,
+                    label=f"{name}, {'1 000 spheres' if fill else '400 / 2 000 spheres'}")
+a3.axhline(1.0, color="k", lw=0.8)
+a3.set_xlabel("fine mass ratio M")
+a3.set_ylabel("K / K_inf (bar: against the first-order truth)")
+a3.set_title("each model against the truth, by fine mass ratio", fontsize=8)
+a3.legend(fontsize=6)
 a1.set_xlabel("1 / R (R = lattice nodes per smallest diameter)")
 a1.set_ylabel("K / K_inf (extrapolated LBM)")
 a1.set_title("LBM convergence; squares PFV, triangles Kozeny-Carman (at 1/R = 0)", fontsize=8)
