@@ -231,8 +231,7 @@ class Packer {
           saved_.back().engine.stepping.step_count + growth_snapshot_interval / 2 <= failed_at ? saved_.size() - 1 : 0;
       GrowthSnapshot& g = saved_[back];
       spdlog::warn("pack: {}; growth goes back to step {} at half the rate", s.message, g.engine.stepping.step_count);
-      result_.steps_discarded += failed_at - g.engine.stepping.step_count;
-      e_ = dem::DemEngine::restore(g.engine);
+      go_back_to(g.engine);
       growth_factor_ = g.growth_factor;
       goal_reached_ = g.goal_reached;
       saved_.resize(back + 1);
@@ -293,8 +292,7 @@ class Packer {
     // friction is not always looser: the outcome scatters by a few 1e-3).
     if (first_growth_ && first_growth_measures_.porosity > m_.porosity) {
       // The second growth is undone; the first, counted as undone when it was left, is kept.
-      result_.steps_discarded += e_.step_count() - first_growth_->engine.stepping.step_count;
-      e_ = dem::DemEngine::restore(first_growth_->engine);
+      go_back_to(first_growth_->engine);
       mu_ = first_growth_->mu;
       growth_factor_ = first_growth_->growth_factor;
       m_ = first_growth_measures_;
@@ -398,6 +396,12 @@ class Packer {
     last_porosity_ = m_.porosity;
   }
 
+  /// Every return to an earlier state: the steps since it count as undone (result.steps_discarded).
+  void go_back_to(const dem::EngineState& earlier) {
+    result_.steps_discarded += e_.step_count() - earlier.stepping.step_count;
+    e_ = dem::DemEngine::restore(earlier);
+  }
+
   /// The last friction step compacted past the band (at low friction the porosity falls
   /// steeply with it): back to the last packing above the band, and bisect the friction
   /// between that one's and this one's.
@@ -407,8 +411,7 @@ class Packer {
                  m_.porosity, step, mu_, params_.target_porosity, above_->engine.stepping.step_count, above_->mu);
     mu_below_ = mu_;
     below_porosity_ = m_.porosity;
-    result_.steps_discarded += step - above_->engine.stepping.step_count;
-    e_ = dem::DemEngine::restore(above_->engine);
+    go_back_to(above_->engine);
     growth_factor_ = above_->growth_factor;
     truncate_history(result_.history, e_.step_count());
     stage_start_ = e_.step_count();
